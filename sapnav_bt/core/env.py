@@ -1,0 +1,60 @@
+"""The ``NavEnv`` protocol: what every environment (embedded simulator, Habitat, a robot) offers.
+
+It reads like Gymnasium without the ceremony: ``reset(episode)`` returns the first
+observation, ``step(action)`` the next one.  Metrics need the geodesic distance from the
+agent to the goal's view points and the path length so far; an environment that cannot
+compute them (a robot) returns ``None`` / ``nan`` and the runner records that.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+from .types import Action, Episode, Intrinsics, Observation
+
+
+@runtime_checkable
+class NavEnv(Protocol):
+    """An environment the runner can drive one discrete action at a time."""
+
+    @property
+    def intrinsics(self) -> Intrinsics:
+        """Camera intrinsics of the RGB-D sensor."""
+        ...
+
+    @property
+    def camera_height(self) -> float:
+        """Camera height above the floor, metres."""
+        ...
+
+    @property
+    def depth_range(self) -> tuple[float, float]:
+        """``(min_depth, max_depth)`` in metres as the sensor clips them."""
+        ...
+
+    def reset(self, episode: Episode) -> Observation:
+        """Start an episode; returns the observation at the start pose (step 0)."""
+        ...
+
+    def step(self, action: Action) -> Observation:
+        """Apply one action; returns the next observation."""
+        ...
+
+    @property
+    def done(self) -> bool:
+        """Whether the episode has ended (STOP called or step budget used)."""
+        ...
+
+    @property
+    def steps(self) -> int:
+        """Actions taken so far in this episode."""
+        ...
+
+    @property
+    def path_length(self) -> float:
+        """Summed Euclidean length of the agent's moves so far (metres)."""
+        ...
+
+    def distance_to_goal(self) -> float:
+        """Geodesic distance from the agent to the nearest view point (inf if unreachable)."""
+        ...

@@ -1,0 +1,1 @@
+"""NavEnv adapters for external simulators and robots (Habitat, ...); optional imports."""

@@ -1,0 +1,1 @@
+"""Real-model backends through transformers and torch (GroundingDINO, SAM, Places365, CLIP); optional extra `hf`."""

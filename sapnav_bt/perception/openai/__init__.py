@@ -1,0 +1,1 @@
+"""VLM backend for any OpenAI-compatible chat endpoint (vLLM, SGLang, Ollama, OpenAI)."""

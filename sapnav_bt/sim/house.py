@@ -1,0 +1,426 @@
+"""The house model of the embedded simulator, and house files (YAML / JSON).
+
+A house is a set of rooms made of axis-aligned rectangles, walls (segments with a thickness),
+doorways (``door`` objects that cut a gap in a wall and join two rooms) and objects (extruded
+footprints standing on the floor, on another object, or flush with a wall).  A room holds one
+or more functional *areas*: an open-plan room has two or three areas of different types with
+no wall between them.  Everything is in metres, z up, yaw CCW from +x.
+
+House files are validated on load; a bad file raises ``HouseFileError`` naming the path and
+the field.  ``save_house`` / ``load_house`` round-trip exactly.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from ..core.errors import HouseFileError, first_error_field, format_pydantic_error
+from ..core.vocabulary import load_vocabulary
+
+Rect = tuple[float, float, float, float]
+"""An axis-aligned rectangle ``(x0, y0, x1, y1)`` with ``x0 < x1`` and ``y0 < y1``."""
+RGB = tuple[int, int, int]
+
+HOUSE_FORMAT_VERSION = 1
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+
+def _check_rect(r: Rect) -> Rect:
+    x0, y0, x1, y1 = r
+    if not (x1 > x0 and y1 > y0):
+        raise ValueError(f"rectangle {r} must have x0 < x1 and y0 < y1")
+    return r
+
+
+def _check_rgb(c: RGB) -> RGB:
+    if any(not 0 <= v <= 255 for v in c):
+        raise ValueError(f"colour {c} must have components in 0..255")
+    return c
+
+
+def rect_contains(r: Rect, x: float, y: float, margin: float = 0.0) -> bool:
+    """Whether ``(x, y)`` lies inside ``r`` shrunk by ``margin``."""
+    return r[0] + margin <= x <= r[2] - margin and r[1] + margin <= y <= r[3] - margin
+
+
+class Area(_Model):
+    """A functional area of a room: its type and the rectangles it covers."""
+
+    type: str
+    rects: list[Rect] = Field(min_length=1)
+
+    @field_validator("type")
+    @classmethod
+    def _known_type(cls, v: str) -> str:
+        return load_vocabulary().canonical_room_type(v)
+
+    @field_validator("rects")
+    @classmethod
+    def _rects(cls, v: list[Rect]) -> list[Rect]:
+        return [_check_rect(r) for r in v]
+
+    def contains(self, x: float, y: float) -> bool:
+        """Whether a point lies in this area."""
+        return any(rect_contains(r, x, y) for r in self.rects)
+
+    @property
+    def area_m2(self) -> float:
+        """Floor area (rectangles are assumed not to overlap)."""
+        return sum((r[2] - r[0]) * (r[3] - r[1]) for r in self.rects)
+
+
+class Room(_Model):
+    """A room instance: bounded by walls (and doors); one or more functional areas."""
+
+    id: str = Field(min_length=1)
+    areas: list[Area] = Field(min_length=1)
+    floor_colour: RGB = (180, 170, 150)
+    wall_colour: RGB = (220, 215, 205)
+
+    _c1 = field_validator("floor_colour", "wall_colour")(classmethod(lambda cls, v: _check_rgb(v)))
+
+    @property
+    def type(self) -> str:
+        """The primary type (of the first, largest-by-convention area)."""
+        return self.areas[0].type
+
+    @property
+    def types(self) -> list[str]:
+        """All area types of the room, in order, without repeats."""
+        out: list[str] = []
+        for a in self.areas:
+            if a.type not in out:
+                out.append(a.type)
+        return out
+
+    @property
+    def is_open_plan(self) -> bool:
+        """Whether the room holds more than one functional area."""
+        return len(self.areas) > 1
+
+    @property
+    def rects(self) -> list[Rect]:
+        """Every rectangle of every area."""
+        return [r for a in self.areas for r in a.rects]
+
+    @property
+    def area_m2(self) -> float:
+        """Floor area of the room."""
+        return sum(a.area_m2 for a in self.areas)
+
+    def contains(self, x: float, y: float) -> bool:
+        """Whether a point lies in this room."""
+        return any(rect_contains(r, x, y) for r in self.rects)
+
+    def area_at(self, x: float, y: float) -> Area | None:
+        """The functional area holding a point, if any."""
+        for a in self.areas:
+            if a.contains(x, y):
+                return a
+        return None
+
+    @property
+    def bounds(self) -> Rect:
+        """Bounding box of the room."""
+        rs = self.rects
+        return (min(r[0] for r in rs), min(r[1] for r in rs),
+                max(r[2] for r in rs), max(r[3] for r in rs))
+
+
+class Wall(_Model):
+    """A straight wall segment centred on ``(x0, y0)``–``(x1, y1)``."""
+
+    id: str = Field(min_length=1)
+    x0: float
+    y0: float
+    x1: float
+    y1: float
+    thickness: float = Field(0.1, gt=0.0, le=1.0)
+
+    @model_validator(mode="after")
+    def _nonzero(self) -> Wall:
+        if math.hypot(self.x1 - self.x0, self.y1 - self.y0) <= 0.0:
+            raise ValueError("wall has zero length")
+        return self
+
+
+class Door(_Model):
+    """A doorway in a wall joining two rooms; detectable as a ``door`` object (its frame).
+
+    ``axis`` is the direction the wall runs along at the door (``x`` or ``y``).  The gap spans
+    ``width`` metres centred on ``(x, y)``.  ``rooms`` are the two rooms it joins.
+    """
+
+    id: str = Field(min_length=1)
+    x: float
+    y: float
+    axis: Literal["x", "y"]
+    width: float = Field(0.9, gt=0.3, le=3.0)
+    height: float = Field(2.05, gt=0.5, le=3.0)
+    rooms: tuple[str, str]
+    colour: RGB = (110, 72, 40)
+
+    _c = field_validator("colour")(classmethod(lambda cls, v: _check_rgb(v)))
+
+    @property
+    def normal(self) -> tuple[float, float]:
+        """Unit normal of the wall at the door (pointing +y for an x-axis wall, +x otherwise)."""
+        return (0.0, 1.0) if self.axis == "x" else (1.0, 0.0)
+
+    def inward_normal(self, room: Room) -> tuple[float, float]:
+        """The unit normal pointing from the door into ``room``."""
+        nx, ny = self.normal
+        probe = 0.3
+        if room.contains(self.x + nx * probe, self.y + ny * probe):
+            return (nx, ny)
+        if room.contains(self.x - nx * probe, self.y - ny * probe):
+            return (-nx, -ny)
+        raise ValueError(f"door {self.id} does not touch room {room.id}")
+
+
+class HouseObject(_Model):
+    """An object: an extruded footprint from ``bottom`` to ``top`` (metres above the floor).
+
+    The footprint is a ``width`` × ``depth`` rectangle (or ellipse when ``footprint_shape`` is
+    ``round``) centred on ``(x, y)``; ``front_yaw`` is the direction its front faces; ``depth``
+    runs along the front direction.  ``on`` names the object it stands on; ``wall_mounted``
+    objects are flush with a wall.
+    """
+
+    id: str = Field(min_length=1)
+    category: str
+    room: str
+    x: float
+    y: float
+    width: float = Field(gt=0.0, le=10.0)
+    depth: float = Field(gt=0.0, le=10.0)
+    front_yaw: float = 0.0
+    bottom: float = Field(0.0, ge=0.0, le=3.0)
+    top: float = Field(gt=0.0, le=3.0)
+    footprint_shape: Literal["box", "round"] = "box"
+    colour: str
+    material: str
+    size: str
+    shape: str
+    on: str | None = None
+    wall_mounted: bool = False
+
+    @field_validator("category")
+    @classmethod
+    def _cat(cls, v: str) -> str:
+        return load_vocabulary().canonical_category(v)
+
+    @field_validator("colour")
+    @classmethod
+    def _colour(cls, v: str) -> str:
+        voc = load_vocabulary()
+        if v not in voc.colours:
+            raise ValueError(f"unknown colour {v!r}; choose from {sorted(voc.colours)}")
+        return v
+
+    @field_validator("material")
+    @classmethod
+    def _material(cls, v: str) -> str:
+        if v not in load_vocabulary().materials:
+            raise ValueError(f"unknown material {v!r}; choose from {load_vocabulary().materials}")
+        return v
+
+    @field_validator("size")
+    @classmethod
+    def _size(cls, v: str) -> str:
+        if v not in load_vocabulary().sizes:
+            raise ValueError(f"unknown size {v!r}; choose from {load_vocabulary().sizes}")
+        return v
+
+    @field_validator("shape")
+    @classmethod
+    def _shape(cls, v: str) -> str:
+        if v not in load_vocabulary().shapes:
+            raise ValueError(f"unknown shape {v!r}; choose from {load_vocabulary().shapes}")
+        return v
+
+    @model_validator(mode="after")
+    def _heights(self) -> HouseObject:
+        if self.top <= self.bottom:
+            raise ValueError(f"top ({self.top}) must exceed bottom ({self.bottom})")
+        return self
+
+    def corners(self) -> list[tuple[float, float]]:
+        """Footprint rectangle corners (counter-clockwise), world frame."""
+        c, s = math.cos(self.front_yaw), math.sin(self.front_yaw)
+        hd, hw = self.depth / 2.0, self.width / 2.0
+        pts = [(hd, hw), (-hd, hw), (-hd, -hw), (hd, -hw)]
+        return [(self.x + c * a - s * b, self.y + s * a + c * b) for a, b in pts]
+
+    def footprint_polygon(self, segments: int = 16) -> list[tuple[float, float]]:
+        """Footprint outline: the rectangle, or an ellipse inscribed in it when round."""
+        if self.footprint_shape == "box":
+            return self.corners()
+        c, s = math.cos(self.front_yaw), math.sin(self.front_yaw)
+        out = []
+        for i in range(segments):
+            t = 2.0 * math.pi * i / segments
+            a, b = self.depth / 2.0 * math.cos(t), self.width / 2.0 * math.sin(t)
+            out.append((self.x + c * a - s * b, self.y + s * a + c * b))
+        return out
+
+    @property
+    def attributes(self) -> dict[str, str]:
+        """The discriminative attributes as a dict."""
+        return {"colour": self.colour, "material": self.material, "size": self.size,
+                "shape": self.shape}
+
+
+class House(_Model):
+    """A whole house.  ``seed`` records the generator seed when generated."""
+
+    format_version: int = HOUSE_FORMAT_VERSION
+    name: str = "house"
+    seed: int | None = None
+    wall_height: float = Field(2.5, gt=1.0, le=5.0)
+    rooms: list[Room] = Field(min_length=1)
+    walls: list[Wall] = Field(default_factory=list)
+    doors: list[Door] = Field(default_factory=list)
+    objects: list[HouseObject] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _refs(self) -> House:
+        if self.format_version != HOUSE_FORMAT_VERSION:
+            raise ValueError(f"unsupported format_version {self.format_version}")
+        ids: set[str] = set()
+        for group in (self.rooms, self.walls, self.doors, self.objects):
+            for item in group:
+                if item.id in ids:
+                    raise ValueError(f"duplicate id {item.id!r}")
+                ids.add(item.id)
+        room_ids = {r.id for r in self.rooms}
+        for i, d in enumerate(self.doors):
+            for r in d.rooms:
+                if r not in room_ids:
+                    raise ValueError(f"doors.{i} ({d.id}): unknown room {r!r}")
+            if d.rooms[0] == d.rooms[1]:
+                raise ValueError(f"doors.{i} ({d.id}): joins room {d.rooms[0]!r} to itself")
+        obj_ids = {o.id for o in self.objects}
+        for i, o in enumerate(self.objects):
+            if o.room not in room_ids:
+                raise ValueError(f"objects.{i} ({o.id}): unknown room {o.room!r}")
+            if o.on is not None and (o.on not in obj_ids or o.on == o.id):
+                raise ValueError(f"objects.{i} ({o.id}): 'on' names unknown object {o.on!r}")
+            if not self.room(o.room).contains(o.x, o.y):
+                raise ValueError(f"objects.{i} ({o.id}): centre ({o.x}, {o.y}) lies outside "
+                                 f"its room {o.room!r}")
+        return self
+
+    # -- lookup -------------------------------------------------------------------------
+    def room(self, room_id: str) -> Room:
+        """The room with this id."""
+        for r in self.rooms:
+            if r.id == room_id:
+                return r
+        raise KeyError(room_id)
+
+    def object(self, object_id: str) -> HouseObject:
+        """The object with this id."""
+        for o in self.objects:
+            if o.id == object_id:
+                return o
+        raise KeyError(object_id)
+
+    def room_at(self, x: float, y: float) -> Room | None:
+        """The room containing a point, if any."""
+        for r in self.rooms:
+            if r.contains(x, y):
+                return r
+        return None
+
+    def area_type_at(self, x: float, y: float) -> str | None:
+        """The functional room type at a point (an open-plan room's area type)."""
+        r = self.room_at(x, y)
+        if r is None:
+            return None
+        a = r.area_at(x, y)
+        return a.type if a is not None else r.type
+
+    def object_room_type(self, obj: HouseObject) -> str:
+        """The functional room type an object stands in (its area's type)."""
+        t = self.area_type_at(obj.x, obj.y)
+        return t if t is not None else self.room(obj.room).type
+
+    @property
+    def bounds(self) -> Rect:
+        """Bounding box of all rooms."""
+        bs = [r.bounds for r in self.rooms]
+        return (min(b[0] for b in bs), min(b[1] for b in bs),
+                max(b[2] for b in bs), max(b[3] for b in bs))
+
+    @property
+    def floor_area_m2(self) -> float:
+        """Total floor area of all rooms."""
+        return sum(r.area_m2 for r in self.rooms)
+
+    def objects_of(self, category: str) -> list[HouseObject]:
+        """All objects of a category (canonicalised)."""
+        c = load_vocabulary().canonical_category(category)
+        return [o for o in self.objects if o.category == c]
+
+
+# -- files --------------------------------------------------------------------------------
+
+
+def house_from_dict(data: Any, source: str = "<dict>") -> House:
+    """Validate a house structure; errors name ``source`` and the field."""
+    if not isinstance(data, dict):
+        raise HouseFileError(f"expected a mapping, got {type(data).__name__}", path=source)
+    try:
+        return House.model_validate(data)
+    except ValidationError as exc:
+        raise HouseFileError(format_pydantic_error(exc), path=source,
+                             field=first_error_field(exc)) from exc
+
+
+def load_house(path: str | Path) -> House:
+    """Read a house file (``.yaml``/``.yml`` or ``.json``)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise HouseFileError(f"cannot read: {exc.strerror}", path=str(p)) from exc
+    try:
+        if p.suffix.lower() == ".json":
+            data = json.loads(text)
+        elif p.suffix.lower() in (".yaml", ".yml"):
+            data = yaml.safe_load(text)
+        else:
+            raise HouseFileError("unknown extension; use .yaml, .yml or .json", path=str(p))
+    except (json.JSONDecodeError, yaml.YAMLError) as exc:
+        raise HouseFileError(f"not valid {p.suffix[1:].upper()}: {exc}", path=str(p)) from exc
+    return house_from_dict(data, source=str(p))
+
+
+def house_to_dict(house: House) -> dict[str, Any]:
+    """The house as plain data (tuples become lists)."""
+    return house.model_dump(mode="json")
+
+
+def save_house(house: House, path: str | Path) -> Path:
+    """Write a house file; the format follows the extension (``.yaml``/``.yml``/``.json``)."""
+    p = Path(path)
+    data = house_to_dict(house)
+    if p.suffix.lower() == ".json":
+        text = json.dumps(data, indent=1)
+    elif p.suffix.lower() in (".yaml", ".yml"):
+        text = yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
+    else:
+        raise HouseFileError("unknown extension; use .yaml, .yml or .json", path=str(p))
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_text(text, encoding="utf-8")
+    return p

@@ -1,0 +1,1 @@
+"""Tree builders per granularity, the VLFM-style baseline, the paper's ablations, and declarative tree files."""

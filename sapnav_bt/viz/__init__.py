@@ -1,0 +1,1 @@
+"""Visualisation: rerun logging and behaviour-tree display."""
