@@ -1,0 +1,134 @@
+"""The project's standing quality gates, run as part of the test suite.
+
+ruff (lint + format), mypy (strict, on the package) and import-linter (DESIGN.md section 3's
+dependency direction and the no-ground-truth contract) must all pass; CI runs this file.
+"""
+
+from __future__ import annotations
+
+import ast
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PKG = ROOT / "sapnav_bt"
+AGENT_PACKAGES = ("mapping", "qssr", "avv", "behaviours", "trees", "blackboard")
+
+
+def _tool(name: str) -> list[str]:
+    exe = Path(sys.executable).with_name(name)
+    if exe.exists():
+        return [str(exe)]
+    found = shutil.which(name)
+    if found is None:
+        pytest.fail(f"{name} is not installed: install the test extra (pip install -e '.[test]')")
+    return [found]
+
+
+def _run(cmd: list[str]) -> None:
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
+
+
+def test_ruff_lint() -> None:
+    _run([*_tool("ruff"), "check", "sapnav_bt", "tests", "benchmarks", "examples"])
+
+
+def test_ruff_format() -> None:
+    _run([*_tool("ruff"), "format", "--check", "sapnav_bt", "tests", "benchmarks", "examples"])
+
+
+def test_mypy_package() -> None:
+    _run([sys.executable, "-m", "mypy", "sapnav_bt"])
+
+
+def test_import_contracts() -> None:
+    _run([*_tool("lint-imports"), "--no-cache"])
+
+
+def _agent_files() -> list[Path]:
+    files: list[Path] = []
+    for sub in AGENT_PACKAGES:
+        files.extend(sorted((PKG / sub).rglob("*.py")))
+    return files
+
+
+def leaks_in(source: str, rel: Path) -> list[str]:
+    """Ground-truth leaks in one agent module: sim imports and ``privileged`` accesses."""
+    offenders: list[str] = []
+    tree = ast.parse(source, filename=str(rel))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and node.attr == "privileged":
+            offenders.append(f"{rel}:{node.lineno} reads .privileged")
+        if isinstance(node, ast.Constant) and node.value == "privileged":
+            offenders.append(f"{rel}:{node.lineno} names 'privileged' (getattr?)")
+        if isinstance(node, ast.ImportFrom):
+            mod = node.module or ""
+            if node.level:
+                parts = rel.with_suffix("").parts[: -node.level]
+                mod = ".".join([*parts, mod]) if mod else ".".join(parts)
+            if mod.startswith(("sapnav_bt.sim", "sapnav_bt.perception.sim")):
+                offenders.append(f"{rel}:{node.lineno} imports {mod}")
+            if mod in ("sapnav_bt", "sapnav_bt.perception") and any(
+                a.name == "sim" for a in node.names
+            ):
+                offenders.append(f"{rel}:{node.lineno} imports sim from {mod}")
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith(("sapnav_bt.sim", "sapnav_bt.perception.sim")):
+                    offenders.append(f"{rel}:{node.lineno} imports {alias.name}")
+    return offenders
+
+
+def test_agent_code_never_reads_ground_truth() -> None:
+    """No agent module imports the simulator or touches ``Observation.privileged``."""
+    files = _agent_files()
+    assert files, "agent packages must exist"
+    offenders = [
+        o for path in files for o in leaks_in(path.read_text("utf-8"), path.relative_to(ROOT))
+    ]
+    assert not offenders, "agent code touches simulator ground truth:\n" + "\n".join(offenders)
+
+
+def test_ground_truth_guard_catches_leaks() -> None:
+    """The guard is not vacuous: each kind of planted leak is reported."""
+    rel = Path("sapnav_bt/mapping/leaky.py")
+    cases = {
+        "from ..sim.house import House\n": "imports sapnav_bt.sim.house",
+        "from ..perception.sim import x\n": "imports sapnav_bt.perception.sim",
+        "import sapnav_bt.sim.env\n": "imports sapnav_bt.sim.env",
+        "from sapnav_bt import sim\n": "imports sim from sapnav_bt",
+        "def f(o):\n    return o.privileged\n": "reads .privileged",
+        "def f(o):\n    return getattr(o, 'privileged')\n": "names 'privileged'",
+    }
+    for src, expected in cases.items():
+        found = leaks_in(src, rel)
+        assert any(expected in f for f in found), (src, found)
+    assert leaks_in("from ..core.types import Observation\n", rel) == []
+
+
+def test_no_print_in_package() -> None:
+    offenders = []
+    for path in PKG.rglob("*.py"):
+        if path.name == "cli.py" or "cli" in path.relative_to(PKG).parts[:-1]:
+            continue
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "print":
+                offenders.append(f"{path.relative_to(ROOT)}:{node.lineno}")
+    assert not offenders, "print() inside the package: " + ", ".join(offenders)
+
+
+def test_no_unsafe_loaders() -> None:
+    """yaml.safe_load only; no pickle or eval of user files."""
+    offenders = []
+    for path in PKG.rglob("*.py"):
+        text = path.read_text(encoding="utf-8")
+        for bad in ("yaml.load(", "pickle.load", "eval(", "yaml.unsafe_load", "yaml.full_load"):
+            if bad in text:
+                offenders.append(f"{path.relative_to(ROOT)}: {bad}")
+    assert not offenders, "unsafe loaders: " + ", ".join(offenders)
