@@ -18,7 +18,15 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    AliasChoices,
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from ..core.errors import HouseFileError, first_error_field, format_pydantic_error
 from ..core.vocabulary import load_vocabulary
@@ -192,7 +200,7 @@ class HouseObject(_Model):
 
     The footprint is a ``width`` × ``depth`` rectangle (or ellipse when ``footprint_shape`` is
     ``round``) centred on ``(x, y)``; ``front_yaw`` is the direction its front faces; ``depth``
-    runs along the front direction.  ``on`` names the object it stands on; ``wall_mounted``
+    runs along the front direction.  ``supported_by`` names the object it stands on; ``wall_mounted``
     objects are flush with a wall.
     """
 
@@ -211,8 +219,16 @@ class HouseObject(_Model):
     material: str
     size: str
     shape: str
-    on: str | None = None
+    supported_by: str | None = Field(
+        None, validation_alias=AliasChoices("supported_by", "on"),
+        description="id of the object this one stands on",
+    )
     wall_mounted: bool = False
+
+    @property
+    def on(self) -> str | None:
+        """The object this one stands on (alias of ``supported_by``)."""
+        return self.supported_by
 
     @field_validator("category")
     @classmethod
@@ -314,7 +330,9 @@ class House(_Model):
             if o.room not in room_ids:
                 raise ValueError(f"objects.{i} ({o.id}): unknown room {o.room!r}")
             if o.on is not None and (o.on not in obj_ids or o.on == o.id):
-                raise ValueError(f"objects.{i} ({o.id}): 'on' names unknown object {o.on!r}")
+                raise ValueError(
+                    f"objects.{i} ({o.id}): supported_by names unknown object {o.on!r}"
+                )
             if not self.room(o.room).contains(o.x, o.y):
                 raise ValueError(f"objects.{i} ({o.id}): centre ({o.x}, {o.y}) lies outside "
                                  f"its room {o.room!r}")
@@ -376,10 +394,27 @@ class House(_Model):
 # -- files --------------------------------------------------------------------------------
 
 
+def _reject_boolean_keys(data: Any, source: str, where: str) -> None:
+    """YAML 1.1 reads unquoted ``on``/``yes``/``no`` keys as booleans: say so clearly."""
+    if isinstance(data, dict):
+        for k, v in data.items():
+            if isinstance(k, bool):
+                raise HouseFileError(
+                    f"a key was read as the boolean {k} (YAML treats on/off/yes/no as booleans);"
+                    " quote it, or write supported_by instead of on",
+                    path=source, field=where or "<root>",
+                )
+            _reject_boolean_keys(v, source, f"{where}.{k}" if where else str(k))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            _reject_boolean_keys(v, source, f"{where}.{i}" if where else str(i))
+
+
 def house_from_dict(data: Any, source: str = "<dict>") -> House:
     """Validate a house structure; errors name ``source`` and the field."""
     if not isinstance(data, dict):
         raise HouseFileError(f"expected a mapping, got {type(data).__name__}", path=source)
+    _reject_boolean_keys(data, source, "")
     try:
         return House.model_validate(data)
     except ValidationError as exc:

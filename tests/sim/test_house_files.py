@@ -145,7 +145,7 @@ def test_raster_paints_walls_doors_objects_and_stacks() -> None:
     h.objects.append(
         HouseObject(
             id="lamp", category="lamp", room="r0", x=3.5, y=2.6, width=0.2, depth=0.2,
-            bottom=0.55, top=1.0, on="ns", colour="yellow", material="metal", size="small",
+            bottom=0.55, top=1.0, supported_by="ns", colour="yellow", material="metal", size="small",
             shape="tall",
         )
     )
@@ -182,7 +182,14 @@ def test_raster_paints_walls_doors_objects_and_stacks() -> None:
 
 
 def test_docs_example_loads() -> None:
-    if not DOCS_EXAMPLE.exists():
-        pytest.skip("docs example not written yet")
     h = load_house(DOCS_EXAMPLE)
     assert len(h.rooms) >= 2 and h.doors and h.objects
+
+
+def test_yaml_boolean_key_is_explained(tmp_path: Path) -> None:
+    text = DOCS_EXAMPLE.read_text().replace("supported_by: ns0", "on: ns0")
+    p = tmp_path / "h.yaml"
+    p.write_text(text)
+    with pytest.raises(HouseFileError, match="supported_by") as exc:
+        load_house(p)
+    assert "objects.2" in str(exc.value)

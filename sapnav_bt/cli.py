@@ -1,0 +1,199 @@
+"""The ``sapnav`` command.
+
+Subcommands:
+  sapnav sim gen --seed N --out DIR          generate a house file and its top-down plan
+  sapnav sim show HOUSE [--pose x,y,yaw] --out DIR
+                                             plan + first-person RGB / depth / instance PNGs
+  sapnav episodes gen --houses ... --per-level N --out FILE
+                                             episodes at the four granularities
+
+The CLI decides what the user sees: it prints results; the package itself only logs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from .core.errors import SapNavError
+
+log = logging.getLogger("sapnav_bt.cli")
+
+
+def _parse_pose(text: str) -> tuple[float, float, float]:
+    try:
+        parts = [float(p) for p in text.split(",")]
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"--pose expects x,y,yaw (numbers), got {text!r}") from exc
+    if len(parts) not in (2, 3) or not all(math.isfinite(p) for p in parts):
+        raise argparse.ArgumentTypeError(f"--pose expects x,y[,yaw] (finite), got {text!r}")
+    return (parts[0], parts[1], parts[2] if len(parts) == 3 else 0.0)
+
+
+def _house_arg(text: str) -> tuple[int | None, str | None]:
+    """A house given as a seed (``12``, ``seed:12``) or a file path."""
+    t = text.strip()
+    if t.startswith("seed:"):
+        t = t[5:]
+    if t.lstrip("-").isdigit():
+        return int(t), None
+    return None, text
+
+
+def _load_house(text: str):  # type: ignore[no-untyped-def]
+    from .sim.generator import generate_house
+    from .sim.house import load_house
+
+    seed, path = _house_arg(text)
+    if seed is not None:
+        return generate_house(seed), seed, None
+    assert path is not None
+    return load_house(path), None, path
+
+
+def _expand_houses(items: Sequence[str]) -> list[str]:
+    """Expand ``0-9`` ranges of seeds; keep file paths as they are."""
+    out: list[str] = []
+    for item in items:
+        for part in item.split(","):
+            part = part.strip()
+            if not part:
+                continue
+            a, sep, b = part.partition("-")
+            if sep and a.isdigit() and b.isdigit():
+                out.extend(str(i) for i in range(int(a), int(b) + 1))
+            else:
+                out.append(part)
+    return out
+
+
+def cmd_sim_gen(args: argparse.Namespace) -> int:
+    """Generate a house and write its file and top-down plan."""
+    from .sim.generator import generate_house
+    from .sim.house import save_house
+    from .sim.raster import rasterize
+    from .sim.topdown import draw_topdown, save_png
+
+    out = Path(args.out)
+    house = generate_house(args.seed)
+    path = save_house(house, out / f"house-{args.seed}.{args.format}")
+    png = save_png(out / f"house-{args.seed}.png", draw_topdown(rasterize(house)))
+    types = ", ".join(f"{r.id}:{'+'.join(r.types)}" for r in house.rooms)
+    print(f"house {house.name}: {len(house.rooms)} rooms, {house.floor_area_m2:.0f} m², "
+          f"{len(house.doors)} doors, {len(house.objects)} objects")
+    print(f"rooms: {types}")
+    print(f"wrote {path}")
+    print(f"wrote {png}")
+    return 0
+
+
+def cmd_sim_show(args: argparse.Namespace) -> int:
+    """Draw a house's plan and what the camera sees from a pose."""
+    from .core.config import SapNavConfig
+    from .core.types import Pose
+    from .sim.navgrid import NavGrid
+    from .sim.raster import rasterize
+    from .sim.topdown import draw_topdown, render_views, save_png
+
+    house, _, _ = _load_house(args.house)
+    cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
+    raster = rasterize(house, cfg.sim.resolution)
+    if args.pose is not None:
+        x, y, yaw = args.pose
+    else:
+        nav = NavGrid.from_raster(raster, cfg.agent.radius)
+        room = max(house.rooms, key=lambda r: r.area_m2)
+        bx0, by0, bx1, by1 = room.bounds
+        spot = nav.nearest_navigable((bx0 + bx1) / 2, (by0 + by1) / 2, max_dist=5.0)
+        if spot is None:
+            raise SapNavError("no navigable point found near the largest room; pass --pose")
+        x, y, yaw = spot[0], spot[1], 0.0
+    pose = Pose(x=x, y=y, yaw=yaw)
+    out = Path(args.out)
+    written = [save_png(out / "plan.png", draw_topdown(raster, agent=pose))]
+    for name, img in render_views(raster, cfg.camera, pose).items():
+        written.append(save_png(out / f"{name}.png", img))
+    print(f"pose x={pose.x:.2f} y={pose.y:.2f} yaw={math.degrees(pose.yaw):.0f}°")
+    for p in written:
+        print(f"wrote {p}")
+    return 0
+
+
+def cmd_episodes_gen(args: argparse.Namespace) -> int:
+    """Generate episodes for several houses into one file."""
+    from tqdm import tqdm
+
+    from .core.types import HouseRef
+    from .sim.episodes import generate_episodes, save_episodes
+
+    houses = _expand_houses(args.houses)
+    if not houses:
+        raise SapNavError("--houses: give at least one seed, seed range (0-9) or house file")
+    episodes = []
+    for item in tqdm(houses, desc="houses", unit="house", disable=args.quiet):
+        house, seed, path = _load_house(item)
+        ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
+        episodes.extend(generate_episodes(house, args.per_level, seed=args.seed, house_ref=ref))
+    out = save_episodes(episodes, args.out)
+    counts: dict[str, int] = {}
+    for e in episodes:
+        counts[e.granularity.value] = counts.get(e.granularity.value, 0) + 1
+    print(f"wrote {len(episodes)} episodes to {out}: " +
+          ", ".join(f"{k} {v}" for k, v in counts.items()))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``sapnav`` command."""
+    p = argparse.ArgumentParser(prog="sapnav", description=__doc__.split("\n\n")[0])
+    p.add_argument("-v", "--verbose", action="count", default=0, help="more logging")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    sim = sub.add_parser("sim", help="the embedded simulator").add_subparsers(
+        dest="sim_command", required=True
+    )
+    g = sim.add_parser("gen", help="generate a house file and its top-down plan")
+    g.add_argument("--seed", type=int, required=True)
+    g.add_argument("--out", required=True, help="output folder")
+    g.add_argument("--format", choices=["yaml", "json"], default="yaml")
+    g.set_defaults(func=cmd_sim_gen)
+
+    s = sim.add_parser("show", help="plan and first-person views of a house")
+    s.add_argument("house", help="house file (.yaml/.json) or a generator seed")
+    s.add_argument("--pose", type=_parse_pose, default=None, help="x,y,yaw (metres, radians)")
+    s.add_argument("--out", required=True, help="output folder")
+    s.add_argument("--config", default=None, help="SapNavConfig YAML (camera settings)")
+    s.set_defaults(func=cmd_sim_show)
+
+    ep = sub.add_parser("episodes", help="episode files").add_subparsers(
+        dest="episodes_command", required=True
+    )
+    eg = ep.add_parser("gen", help="generate episodes at the four granularities")
+    eg.add_argument("--houses", nargs="+", required=True,
+                    help="seeds, seed ranges (0-9) or house files")
+    eg.add_argument("--per-level", type=int, default=5)
+    eg.add_argument("--seed", type=int, default=0, help="seed of the episode sampler")
+    eg.add_argument("--out", required=True, help="output file (.json or .jsonl)")
+    eg.add_argument("--quiet", action="store_true", help="no progress bar")
+    eg.set_defaults(func=cmd_episodes_gen)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``sapnav`` console script."""
+    args = build_parser().parse_args(argv)
+    level = logging.WARNING - 10 * min(args.verbose, 2)
+    logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return int(args.func(args))
+    except SapNavError as exc:
+        print(f"sapnav: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

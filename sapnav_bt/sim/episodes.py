@@ -1,0 +1,539 @@
+"""Episodes for the embedded simulator at the four granularities, and episode files.
+
+Instructions follow LangMap's templates (scene "Find the {category}", room "Find the
+{category} in the {room}", region "Find the {category} in the {room} that has {description}",
+instance "Find the {description}").  Every description is built from the house's own contents
+and is true of exactly the episode's targets:
+
+* room level: the category also exists in rooms of other types;
+* region level: the described room has a sibling of the same type that also holds the
+  category, and the description names something only the described room has;
+* instance level: several instances of the category exist and exactly one matches.
+
+View points are positions on a 0.25 m lattice (as HM3D-OVON's) that are navigable, within
+1.0 m of a target's footprint and see it at camera height.  Start poses lie 1–30 m geodesic
+from the nearest view point, most of them in a room that holds no target.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+from pydantic import ValidationError
+
+from ..core.config import SapNavConfig
+from ..core.errors import EpisodeFileError, format_pydantic_error
+from ..core.types import AttributeSpec, Episode, Goal, Granularity, HouseRef, Pose
+from .house import House, HouseObject
+from .navgrid import NavGrid
+from .raster import WorldRaster, rasterize_cached
+
+log = logging.getLogger(__name__)
+
+ATTRIBUTE_KINDS = ("colour", "material", "size", "shape")
+RELATION_RADIUS = 1.5  # m: how close a reference object must be for "near the X"
+VIEW_POINT_SPACING = 0.25  # m, as HM3D-OVON's view point grid
+VIEW_POINT_RADIUS = 1.0  # m from the footprint
+
+
+# -- matching: which objects satisfy a goal (ground truth) ---------------------------------
+
+
+def _article(phrase: str) -> str:
+    return ("an " if phrase[:1] in "aeiou" else "a ") + phrase
+
+
+def object_room_type(house: House, obj: HouseObject) -> str:
+    """The functional room type an object stands in."""
+    return house.object_room_type(obj)
+
+
+def _near(a: HouseObject, b: HouseObject, radius: float = RELATION_RADIUS) -> bool:
+    return a.id != b.id and math.hypot(a.x - b.x, a.y - b.y) <= radius
+
+
+def object_has_attribute(house: House, obj: HouseObject, attr: AttributeSpec) -> bool:
+    """Whether ``obj`` has ``attr`` in the ground truth."""
+    if attr.kind == "relation":
+        return any(o.category == attr.value and _near(obj, o) for o in house.objects)
+    return obj.attributes[attr.kind] == attr.value
+
+
+@dataclass(frozen=True)
+class RegionSpec:
+    """What a region description names: a category, optionally with attributes."""
+
+    category: str
+    attributes: tuple[tuple[str, str], ...] = ()
+
+    def text(self) -> str:
+        """The description as it reads in the instruction ("a red armchair")."""
+        words = [v for _, v in self.attributes]
+        return _article(" ".join([*words, self.category]))
+
+    def matches(self, obj: HouseObject) -> bool:
+        """Whether an object fits the description."""
+        return obj.category == self.category and all(
+            obj.attributes[k] == v for k, v in self.attributes
+        )
+
+
+def rooms_matching_region(house: House, room_type: str, spec: RegionSpec) -> list[str]:
+    """Room ids whose ``room_type`` area holds an object fitting ``spec``."""
+    out = []
+    for room in house.rooms:
+        if room_type not in room.types:
+            continue
+        for o in house.objects:
+            if o.room == room.id and object_room_type(house, o) == room_type and spec.matches(o):
+                out.append(room.id)
+                break
+    return out
+
+
+def matching_targets(house: House, goal: Goal, region: RegionSpec | None = None) -> list[str]:
+    """Ids of the objects that satisfy ``goal`` in the ground truth of ``house``."""
+    objs = [o for o in house.objects if o.category == goal.category]
+    if goal.granularity in (Granularity.ROOM, Granularity.REGION):
+        objs = [o for o in objs if object_room_type(house, o) == goal.room_type]
+    if goal.granularity == Granularity.REGION:
+        if region is None:
+            raise ValueError("region goals need the RegionSpec to be matched")
+        assert goal.room_type is not None
+        rooms = set(rooms_matching_region(house, goal.room_type, region))
+        objs = [o for o in objs if o.room in rooms]
+    for attr in goal.attributes:
+        objs = [o for o in objs if object_has_attribute(house, o, attr)]
+    return [o.id for o in objs]
+
+
+# -- view points -------------------------------------------------------------------------
+
+
+def _line_of_sight(
+    raster: WorldRaster,
+    x0: npt.NDArray[np.float64],
+    y0: npt.NDArray[np.float64],
+    x1: float,
+    y1: float,
+    height: float,
+    target_iid: int,
+) -> npt.NDArray[np.bool_]:
+    """For each start point: is the straight line to (x1, y1) clear at ``height``?
+
+    Cells of the target itself and columns lower than ``height`` do not block.
+    """
+    n_samples = max(2, int(math.ceil(np.max(np.hypot(x1 - x0, y1 - y0)) / 0.025)))
+    t = np.linspace(0.0, 1.0, n_samples)[None, :]
+    xs = x0[:, None] + (x1 - x0[:, None]) * t
+    ys = y0[:, None] + (y1 - y0[:, None]) * t
+    r, c = raster.spec.world_to_cell(xs, ys)
+    r = np.clip(r, 0, raster.spec.rows - 1)
+    c = np.clip(c, 0, raster.spec.cols - 1)
+    tall = raster.top[r, c] > height
+    own = (raster.layer_id[r, c] == target_iid).any(axis=-1)
+    blocked = tall & ~own
+    return ~blocked.any(axis=1)
+
+
+def view_points_for(
+    raster: WorldRaster,
+    nav: NavGrid,
+    obj: HouseObject,
+    camera_height: float = 0.88,
+    radius: float = VIEW_POINT_RADIUS,
+    spacing: float = VIEW_POINT_SPACING,
+) -> list[tuple[float, float]]:
+    """Lattice points within ``radius`` of ``obj``'s footprint, navigable, seeing it."""
+    poly = np.asarray(obj.footprint_polygon(), dtype=np.float64)
+    x0, y0 = poly.min(axis=0) - radius
+    x1, y1 = poly.max(axis=0) + radius
+    gx = np.arange(math.floor(x0 / spacing), math.ceil(x1 / spacing) + 1) * spacing
+    gy = np.arange(math.floor(y0 / spacing), math.ceil(y1 / spacing) + 1) * spacing
+    xx, yy = np.meshgrid(gx, gy)
+    xx, yy = xx.ravel(), yy.ravel()
+    # distance from each lattice point to the footprint polygon (convex)
+    d = _distance_to_polygon(xx, yy, poly)
+    keep = d <= radius
+    xx, yy = xx[keep], yy[keep]
+    if xx.size == 0:
+        return []
+    nav_ok = np.asarray(nav.navigable_at(xx, yy), dtype=bool)
+    xx, yy = xx[nav_ok], yy[nav_ok]
+    if xx.size == 0:
+        return []
+    iid = raster.object_iid[obj.id]
+    # visible if the line to the footprint centre or to any corner is clear at camera height
+    # (for objects above camera height, at their bottom)
+    h = min(camera_height, max(obj.bottom + 0.02, (obj.bottom + obj.top) / 2.0))
+    seen = np.zeros(xx.shape, dtype=bool)
+    for tx, ty in [(obj.x, obj.y), *obj.corners()]:
+        seen |= _line_of_sight(raster, xx, yy, tx, ty, max(h, 0.0), iid)
+    return [(round(float(a), 4), round(float(b), 4)) for a, b in zip(xx[seen], yy[seen], strict=True)]
+
+
+def _distance_to_polygon(
+    x: npt.NDArray[np.float64], y: npt.NDArray[np.float64], poly: npt.NDArray[np.float64]
+) -> npt.NDArray[np.float64]:
+    """Euclidean distance from points to a convex polygon (0 inside)."""
+    n = len(poly)
+    dmin = np.full(x.shape, np.inf)
+    inside = np.ones(x.shape, dtype=bool)
+    area = 0.5 * float(np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1]))
+    sign = 1.0 if area >= 0 else -1.0
+    for i in range(n):
+        ax, ay = poly[i]
+        bx, by = poly[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        L2 = ex * ex + ey * ey
+        t = np.clip(((x - ax) * ex + (y - ay) * ey) / L2, 0.0, 1.0)
+        px, py = ax + t * ex, ay + t * ey
+        dmin = np.minimum(dmin, np.hypot(x - px, y - py))
+        inside &= sign * (ex * (y - ay) - ey * (x - ax)) >= 0
+    return np.where(inside, 0.0, dmin)
+
+
+# -- generation ------------------------------------------------------------------------
+
+
+@dataclass
+class _Scene:
+    house: House
+    raster: WorldRaster
+    nav: NavGrid
+    view_points: dict[str, list[tuple[float, float]]]
+
+    def reachable(self, ids: Iterable[str]) -> list[str]:
+        return [i for i in ids if self.view_points.get(i)]
+
+
+def _scene(house: House, config: SapNavConfig) -> _Scene:
+    raster = rasterize_cached(house, config.sim.resolution)
+    nav = NavGrid.from_raster(raster, agent_radius=config.agent.radius)
+    vps = {
+        o.id: view_points_for(raster, nav, o, camera_height=config.camera.height_m)
+        for o in house.objects
+    }
+    return _Scene(house, raster, nav, vps)
+
+
+def _instruction(goal: Goal, region: RegionSpec | None = None, description: str = "") -> str:
+    g = goal.granularity
+    if g == Granularity.SCENE:
+        return f"Find the {goal.category}"
+    if g == Granularity.ROOM:
+        return f"Find the {goal.category} in the {goal.room_type}"
+    if g == Granularity.REGION:
+        assert region is not None
+        return f"Find the {goal.category} in the {goal.room_type} that has {region.text()}"
+    return f"Find the {description}"
+
+
+def _instance_description(
+    house: House, obj: HouseObject, others: list[HouseObject], rng: np.random.Generator
+) -> tuple[str, tuple[AttributeSpec, ...]] | None:
+    """The shortest attribute description true of ``obj`` and of no other same-category object."""
+    kinds = list(ATTRIBUTE_KINDS)
+    rng.shuffle(kinds)
+    combos: list[tuple[str, ...]] = [(k,) for k in kinds]
+    combos += [(a, b) for i, a in enumerate(kinds) for b in kinds[i + 1 :]]
+    order = {"size": 0, "shape": 1, "colour": 2, "material": 3}  # English adjective order
+    for combo in combos:
+        if all(any(o.attributes[k] != obj.attributes[k] for k in combo) for o in others):
+            ks = sorted(combo, key=order.__getitem__)
+            attrs = tuple(AttributeSpec(kind=k, value=obj.attributes[k]) for k in ks)  # type: ignore[arg-type]
+            words = " ".join(obj.attributes[k] for k in ks)
+            return f"{words} {obj.category}", attrs
+    # a relation to a nearby object that no other instance is near
+    near = sorted(
+        {o.category for o in house.objects if _near(obj, o) and o.category != obj.category}
+    )
+    rng.shuffle(near)
+    for cat in near:
+        rel = AttributeSpec(kind="relation", value=cat, relation="near")
+        if not any(object_has_attribute(house, o, rel) for o in others):
+            return f"{obj.category} near the {cat}", (rel,)
+    return None
+
+
+def _start_pose(
+    scene: _Scene,
+    targets: Sequence[str],
+    rng: np.random.Generator,
+    p_other_room: float,
+    min_d: float = 1.0,
+    max_d: float = 30.0,
+) -> tuple[Pose, float] | None:
+    sources = [vp for t in targets for vp in scene.view_points[t]]
+    field = scene.nav.distance_field(sources)
+    spec = scene.nav.spec
+    rows, cols = np.nonzero(scene.nav.navigable)
+    if rows.size == 0:
+        return None
+    xs, ys = spec.cell_to_world(rows, cols)
+    target_rooms = {scene.house.object(t).room for t in targets}
+    room_ids = [r.id for r in scene.house.rooms]
+    ri = scene.raster.room_index[rows, cols]
+    other = np.array([idx >= 0 and room_ids[idx] not in target_rooms for idx in ri.tolist()])
+    want_other = rng.random() < p_other_room
+    for attempt in range(200):
+        pool = np.nonzero(other)[0] if (want_other and attempt < 150) else np.arange(rows.size)
+        if pool.size == 0:
+            pool = np.arange(rows.size)
+        k = int(pool[rng.integers(pool.size)])
+        x, y = float(xs[k]), float(ys[k])
+        d = field.value(x, y)
+        if min_d <= d <= max_d:
+            yaw = float(rng.uniform(-math.pi, math.pi))
+            return Pose(x=round(x, 4), y=round(y, 4), yaw=round(yaw, 6)), d
+    return None
+
+
+def generate_episodes(
+    house: House,
+    per_level: int,
+    seed: int = 0,
+    house_ref: HouseRef | None = None,
+    config: SapNavConfig | None = None,
+    levels: Sequence[Granularity] = tuple(Granularity),
+    p_other_room: float = 0.85,
+) -> list[Episode]:
+    """Up to ``per_level`` episodes per granularity for ``house`` (fewer where impossible).
+
+    ``house_ref`` says how the episode file refers to the house (defaults to its seed).
+    """
+    cfg = config or SapNavConfig()
+    if house_ref is None:
+        if house.seed is None:
+            raise ValueError("house has no seed: pass house_ref=HouseRef(path=...)")
+        house_ref = HouseRef(seed=house.seed)
+    rng = np.random.default_rng(seed)
+    scene = _scene(house, cfg)
+    makers = {
+        Granularity.SCENE: _scene_goals,
+        Granularity.ROOM: _room_goals,
+        Granularity.REGION: _region_goals,
+        Granularity.INSTANCE: _instance_goals,
+    }
+    episodes: list[Episode] = []
+    for level in levels:
+        candidates = makers[level](scene, rng)
+        rng.shuffle(candidates)  # type: ignore[arg-type]
+        made = 0
+        seen: set[str] = set()
+        for goal, instruction, targets, info in candidates:
+            if made >= per_level:
+                break
+            if instruction in seen and len(candidates) > per_level:
+                continue
+            start = _start_pose(scene, targets, rng, p_other_room)
+            if start is None:
+                continue
+            pose, dist = start
+            vps = tuple(vp for t in targets for vp in scene.view_points[t])
+            ep_seed = int(rng.integers(2**31 - 1))
+            episodes.append(
+                Episode(
+                    episode_id=f"{house.name}-{level.value}-{made:03d}",
+                    house=house_ref,
+                    start=pose,
+                    instruction=instruction,
+                    granularity=level,
+                    goal=goal,
+                    target_ids=tuple(targets),
+                    view_points=vps,
+                    geodesic_distance=round(dist, 4),
+                    max_steps=cfg.agent.max_steps,
+                    success_distance=cfg.agent.success_distance,
+                    seed=ep_seed,
+                    info=info,
+                )
+            )
+            seen.add(instruction)
+            made += 1
+        if made < per_level:
+            log.info("%s: only %d %s-level episodes possible", house.name, made, level.value)
+    return episodes
+
+
+_Cand = tuple[Goal, str, list[str], dict[str, Any]]
+
+
+def _by_category(scene: _Scene) -> dict[str, list[HouseObject]]:
+    out: dict[str, list[HouseObject]] = {}
+    for o in scene.house.objects:
+        out.setdefault(o.category, []).append(o)
+    return out
+
+
+def _scene_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
+    out: list[_Cand] = []
+    for cat, objs in sorted(_by_category(scene).items()):
+        targets = scene.reachable(o.id for o in objs)
+        if targets and len(targets) == len(objs):
+            goal = Goal(granularity=Granularity.SCENE, category=cat)
+            out.append((goal, _instruction(goal), targets, {}))
+    return out
+
+
+def _room_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
+    out: list[_Cand] = []
+    h = scene.house
+    for cat, objs in sorted(_by_category(scene).items()):
+        types = sorted({object_room_type(h, o) for o in objs})
+        if len(types) < 2:
+            continue  # the category must also exist in rooms of other types
+        for t in types:
+            goal = Goal(granularity=Granularity.ROOM, category=cat, room_type=t)
+            ids = matching_targets(h, goal)
+            targets = scene.reachable(ids)
+            if targets and len(targets) == len(ids):
+                out.append((goal, _instruction(goal), targets, {}))
+    return out
+
+
+def _region_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
+    out: list[_Cand] = []
+    h = scene.house
+    for t in sorted({a.type for r in h.rooms for a in r.areas}):
+        rooms = [r for r in h.rooms if t in r.types]
+        if len(rooms) < 2:
+            continue
+        contents = {
+            r.id: [o for o in h.objects if o.room == r.id and object_room_type(h, o) == t]
+            for r in rooms
+        }
+        for room in rooms:
+            siblings = [r for r in rooms if r.id != room.id]
+            # a distinguishing description: something only this room (of type t) has
+            specs: list[RegionSpec] = []
+            for o in contents[room.id]:
+                for attrs in ((), (("colour", o.colour),)):
+                    spec = RegionSpec(o.category, attrs)
+                    if rooms_matching_region(h, t, spec) == [room.id]:
+                        specs.append(spec)
+                        break
+            if not specs:
+                continue
+            for cat in sorted({o.category for o in contents[room.id]}):
+                # the sibling must also hold the category, so the room type alone is not enough
+                if not any(o.category == cat for s in siblings for o in contents[s.id]):
+                    continue
+                usable = [s for s in specs if s.category != cat]
+                if not usable:
+                    continue
+                spec = usable[int(rng.integers(len(usable)))]
+                goal = Goal(
+                    granularity=Granularity.REGION,
+                    category=cat,
+                    room_type=t,
+                    region_description=spec.text(),
+                )
+                ids = matching_targets(h, goal, spec)
+                targets = scene.reachable(ids)
+                if targets and len(targets) == len(ids):
+                    info = {
+                        "region_room_id": room.id,
+                        "region_has": {"category": spec.category, "attributes": dict(spec.attributes)},
+                    }
+                    out.append((goal, _instruction(goal, spec), targets, info))
+    return out
+
+
+def _instance_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
+    out: list[_Cand] = []
+    h = scene.house
+    for cat, objs in sorted(_by_category(scene).items()):
+        if len(objs) < 2:
+            continue
+        for obj in objs:
+            if not scene.view_points.get(obj.id):
+                continue
+            others = [o for o in objs if o.id != obj.id]
+            desc = _instance_description(h, obj, others, rng)
+            if desc is None:
+                continue
+            text, attrs = desc
+            goal = Goal(granularity=Granularity.INSTANCE, category=cat, attributes=attrs)
+            if matching_targets(h, goal) != [obj.id]:
+                continue
+            out.append((goal, _instruction(goal, description=text), [obj.id], {}))
+    return out
+
+
+def region_spec_of(episode: Episode) -> RegionSpec | None:
+    """The structured region description stored with a generated region-level episode."""
+    has = episode.info.get("region_has")
+    if not has:
+        return None
+    return RegionSpec(str(has["category"]), tuple(sorted(dict(has.get("attributes", {})).items())))
+
+
+# -- files -------------------------------------------------------------------------------
+
+
+def save_episodes(episodes: Sequence[Episode], path: str | Path) -> Path:
+    """Write episodes as JSON (``{"episodes": [...]}``) or JSON Lines (``.jsonl``)."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    if p.suffix.lower() == ".jsonl":
+        p.write_text("".join(e.model_dump_json() + "\n" for e in episodes), encoding="utf-8")
+    elif p.suffix.lower() == ".json":
+        data = {"format": "sapnav-episodes", "version": 1,
+                "episodes": [e.model_dump(mode="json") for e in episodes]}
+        p.write_text(json.dumps(data, indent=1), encoding="utf-8")
+    else:
+        raise EpisodeFileError("unknown extension; use .json or .jsonl", path=str(p))
+    return p
+
+
+def load_episodes(path: str | Path) -> list[Episode]:
+    """Read an episode file written by :func:`save_episodes` (or by hand), validated."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise EpisodeFileError(f"cannot read: {exc.strerror}", path=str(p)) from exc
+    records: list[tuple[str, Any]] = []
+    if p.suffix.lower() == ".jsonl":
+        for i, line in enumerate(text.splitlines(), start=1):
+            if not line.strip():
+                continue
+            try:
+                records.append((f"line {i}", json.loads(line)))
+            except json.JSONDecodeError as exc:
+                raise EpisodeFileError(f"line {i}: not valid JSON: {exc}", path=str(p)) from exc
+    elif p.suffix.lower() == ".json":
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise EpisodeFileError(f"not valid JSON: {exc}", path=str(p)) from exc
+        items = data.get("episodes") if isinstance(data, dict) else data
+        if not isinstance(items, list):
+            raise EpisodeFileError("expected a list of episodes or {'episodes': [...]}",
+                                   path=str(p), field="episodes")
+        records = [(f"episodes.{i}", item) for i, item in enumerate(items)]
+    else:
+        raise EpisodeFileError("unknown extension; use .json or .jsonl", path=str(p))
+    out: list[Episode] = []
+    ids: set[str] = set()
+    for where, rec in records:
+        try:
+            ep = Episode.model_validate(rec)
+        except ValidationError as exc:
+            raise EpisodeFileError(f"{where}: {format_pydantic_error(exc)}", path=str(p),
+                                   field=where) from exc
+        if ep.episode_id in ids:
+            raise EpisodeFileError(f"{where}: duplicate episode_id {ep.episode_id!r}",
+                                   path=str(p), field=where)
+        ids.add(ep.episode_id)
+        out.append(ep)
+    return out
