@@ -1,0 +1,103 @@
+"""Perception protocols: what the agent may ask of its models.
+
+Each protocol is one kind of question. A backend (simulated, an OpenAI-compatible VLM, a
+transformers model) implements any subset; :class:`~sapnav_bt.perception.suite.PerceptionSuite`
+bundles one backend per question, counts every call and caches identical queries.
+
+Views are passed as :class:`~sapnav_bt.core.types.Observation` objects: real backends use
+``rgb`` (and ``depth`` where useful); simulated backends also read ``privileged``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Protocol, runtime_checkable
+
+from ..core.types import AttributeSpec, Observation
+from .answers import (
+    Detection,
+    ParsedGoal,
+    RegionMatch,
+    RoomClassification,
+    SceneLogits,
+    Sufficiency,
+    Verification,
+)
+
+
+@runtime_checkable
+class Detector(Protocol):
+    """Open-vocabulary detection: text queries → boxes (+ masks) with scores."""
+
+    def detect(self, observation: Observation, queries: Sequence[str]) -> list[Detection]:
+        """Detections of any of ``queries`` in the observation's image."""
+        ...
+
+
+@runtime_checkable
+class RoomClassifier(Protocol):
+    """Room type(s) from one or more views of a room (a stitched snapshot's frames)."""
+
+    def classify_room(self, views: Sequence[Observation]) -> RoomClassification:
+        """Room types with confidence, most confident first."""
+        ...
+
+
+@runtime_checkable
+class RegionMatcher(Protocol):
+    """Whether views of a room match a region description ("a crib beside the window")."""
+
+    def match_region(self, views: Sequence[Observation], description: str) -> RegionMatch:
+        """Yes / no with confidence."""
+        ...
+
+
+@runtime_checkable
+class SufficiencyScorer(Protocol):
+    """Is this view good enough to verify the candidate? Visibility and perspective, 1–5."""
+
+    def score_view(self, observation: Observation, candidate: Detection) -> Sufficiency:
+        """Visibility and perspective of the candidate in this image."""
+        ...
+
+
+@runtime_checkable
+class TargetVerifier(Protocol):
+    """Does the highlighted candidate match the category, and does each attribute hold?"""
+
+    def verify(
+        self,
+        observation: Observation,
+        candidate: Detection,
+        category: str,
+        attributes: Sequence[AttributeSpec] = (),
+    ) -> Verification:
+        """The category verdict and one verdict per attribute."""
+        ...
+
+
+@runtime_checkable
+class SceneEncoder(Protocol):
+    """Per-patch room-type logits over the indoor room-type vocabulary (Places365-style)."""
+
+    def encode(self, observation: Observation) -> SceneLogits:
+        """Logits per image patch."""
+        ...
+
+
+@runtime_checkable
+class ImageTextScorer(Protocol):
+    """How well an image matches a text (the value map's "is the target ahead?" score)."""
+
+    def score(self, observation: Observation, text: str) -> float:
+        """A score in [0, 1]."""
+        ...
+
+
+@runtime_checkable
+class InstructionParser(Protocol):
+    """Instruction text → structured goal (granularity, category, room, region, attributes)."""
+
+    def parse(self, instruction: str) -> ParsedGoal:
+        """The parsed goal; raises ``InputError`` when the text cannot be parsed."""
+        ...
