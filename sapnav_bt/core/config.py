@@ -64,12 +64,93 @@ class SimConfig(_Section):
     odometry_noise_yaw_deg: float = Field(0.5, ge=0.0, description="std of yaw noise per turn")
 
 
+class ObstacleMapConfig(_Section):
+    """Obstacle / explored / frontier maps (VLFM-style, adapted to a flat-floored world)."""
+
+    depth_stride: int = Field(4, ge=1, le=32, description="use every n-th depth pixel")
+    obstacle_min_height: float = Field(
+        0.10, ge=0.0, description="points above this height (m) are obstacles"
+    )
+    obstacle_max_height: float = Field(
+        1.20, gt=0.0, description="points above this height cannot block the agent"
+    )
+    explored_radius: float | None = Field(
+        None, gt=0.0, description="explored-cone radius (m); default: camera max_depth"
+    )
+    frontier_min_cells: int = Field(
+        6, ge=1, description="frontiers shorter than this many cells are dropped"
+    )
+    fill_pockets_m2: float = Field(
+        1.5, ge=0.0, description="unexplored pockets smaller than this (m²) count as explored"
+    )
+
+
+class ValueMapConfig(_Section):
+    """VLFM's value map: cos² confidence over the view cone, confidence-weighted fusion."""
+
+    confidence_floor: float = Field(
+        0.35, ge=0.0, le=1.0,
+        description="new values with c_new below this and below c_old are ignored (VLFM)",
+    )
+    frontier_value_radius: float = Field(0.5, gt=0.0, description="median radius (m)")
+    hysteresis: float = Field(0.01, ge=0.0, description="a new frontier must beat the old by")
+    prompt: str = Field(
+        "Seems like there is a {target} ahead.",
+        description="VLFM's image-text prompt; {target} is the granularity's goal text",
+    )
+
+
+class ObjectMapConfig(_Section):
+    """Detections → 3-D object candidates."""
+
+    mask_erosion_px: int = Field(2, ge=0, description="erode masks before back-projection")
+    cluster_eps: float = Field(0.2, gt=0.0, description="clustering distance (m), as VLFM")
+    merge_distance: float = Field(
+        0.5, gt=0.0, description="same-label detections closer than this merge (m)"
+    )
+    min_points: int = Field(5, ge=1, description="fewer 3-D points → detection ignored")
+    max_views: int = Field(5, ge=1, description="best views kept per candidate")
+
+
+class PlannerConfig(_Section):
+    """Path planning on the inflated obstacle map and the discrete controller."""
+
+    unknown_cost: float = Field(
+        3.0, ge=1.0, description="cost multiplier of crossing unexplored cells"
+    )
+    turn_threshold_deg: float = Field(
+        15.0, gt=0.0, description="turn when the next waypoint is off by more than this"
+    )
+    lookahead: float = Field(0.5, gt=0.0, description="waypoint look-ahead on the path (m)")
+    replan_every: int = Field(1, ge=1, description="replan every n steps")
+    stuck_window: int = Field(12, ge=2, description="steps considered for stuck detection")
+    stuck_min_progress: float = Field(
+        0.2, ge=0.0, description="less net motion than this (m) over the window = stuck"
+    )
+
+
+class MappingConfig(_Section):
+    """All agent-side maps."""
+
+    resolution: float = Field(0.05, gt=0.0, le=0.5, description="map cell size (m)")
+    initial_size_m: float = Field(12.0, gt=1.0, description="initial map extent (m)")
+    grow_margin_m: float = Field(6.0, ge=0.0, description="extra extent added when growing")
+    obstacles: ObstacleMapConfig = ObstacleMapConfig()
+    values: ValueMapConfig = ValueMapConfig()
+    objects: ObjectMapConfig = ObjectMapConfig()
+    planner: PlannerConfig = PlannerConfig()
+    approach_distance: float = Field(
+        0.8, gt=0.0, description="stop this close to a candidate's footprint (m)"
+    )
+
+
 class SapNavConfig(_Section):
     """All settings of a run."""
 
     camera: CameraConfig = CameraConfig()
     agent: AgentConfig = AgentConfig()
     sim: SimConfig = SimConfig()
+    mapping: MappingConfig = MappingConfig()
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> SapNavConfig:
