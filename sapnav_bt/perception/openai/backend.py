@@ -1,0 +1,356 @@
+"""``OpenAIVLM``: the SAP-Nav VLM / LLM queries answered by an OpenAI-compatible chat server.
+
+One object implements :class:`~sapnav_bt.perception.protocols.RoomClassifier`,
+``RegionMatcher``, ``SufficiencyScorer``, ``TargetVerifier`` and ``InstructionParser``.
+Every query is one prompt file (``prompts/<name>.txt``, ``{placeholders}`` filled with
+``str.format``), a strict JSON schema for the answer, and a pydantic check of the reply;
+answers that fail the check (an unknown room type, a score of 9) are re-asked by the client.
+Vocabulary-constrained fields (room types) are enums in the schema, so servers with guided
+decoding cannot even produce an off-vocabulary answer.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Sequence
+from functools import cache
+from importlib import resources
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from ...core.errors import InputError, UnknownCategoryError
+from ...core.types import AttributeKind, AttributeSpec, Goal, Granularity, Observation
+from ...core.vocabulary import Vocabulary, load_vocabulary
+from ..answers import (
+    AttributeVerdict,
+    CallStats,
+    Detection,
+    ParsedGoal,
+    RegionMatch,
+    RoomClassification,
+    RoomTypeScore,
+    Sufficiency,
+    Verification,
+)
+from .client import AnswerRejectedError, ChatClient, OpenAIConfig, Usage
+from .images import crop_candidate, encode_image, highlight_candidate, stitch_views
+
+log = logging.getLogger(__name__)
+
+SYSTEM_PROMPT = (
+    "You are the vision-language module of a household navigation robot. Answer precisely "
+    "from what the images show, and reply with a single JSON object only."
+)
+
+ATTRIBUTE_KINDS: tuple[AttributeKind, ...] = ("colour", "material", "size", "shape", "relation")
+
+
+@cache
+def load_prompt(name: str) -> str:
+    """The text of ``prompts/<name>.txt`` (package data)."""
+    pkg = resources.files("sapnav_bt.perception.openai").joinpath("prompts")
+    return pkg.joinpath(f"{name}.txt").read_text("utf-8")
+
+
+# -- JSON schemas (strict mode: every property required, no extra properties) ------------
+def _object(properties: dict[str, Any]) -> dict[str, Any]:
+    return {
+        "type": "object",
+        "properties": properties,
+        "required": list(properties),
+        "additionalProperties": False,
+    }
+
+
+_CONFIDENCE = {"type": "number", "minimum": 0, "maximum": 1}
+_SCORE = {"type": "integer", "enum": [1, 2, 3, 4, 5]}
+
+
+def room_schema(room_types: Sequence[str]) -> dict[str, Any]:
+    """``{room_types: [{room_type: enum, confidence}]}``."""
+    item = _object(
+        {"room_type": {"type": "string", "enum": list(room_types)}, "confidence": _CONFIDENCE}
+    )
+    return _object({"room_types": {"type": "array", "items": item, "minItems": 1}})
+
+
+MATCH_SCHEMA = _object({"match": {"type": "boolean"}, "confidence": _CONFIDENCE})
+HOLDS_SCHEMA = _object({"holds": {"type": "boolean"}, "confidence": _CONFIDENCE})
+SUFFICIENCY_SCHEMA = _object({"visibility": _SCORE, "perspective": _SCORE})
+
+
+def parse_schema() -> dict[str, Any]:
+    """The structured goal an LLM returns for an instruction."""
+    nullable = {"type": ["string", "null"]}
+    attribute = _object(
+        {
+            "kind": {"type": "string", "enum": list(ATTRIBUTE_KINDS)},
+            "value": {"type": "string"},
+            "relation": nullable,
+        }
+    )
+    return _object(
+        {
+            "granularity": {"type": "string", "enum": [g.value for g in Granularity]},
+            "category": {"type": "string"},
+            "room_type": nullable,
+            "region_description": nullable,
+            "attributes": {"type": "array", "items": attribute},
+        }
+    )
+
+
+# -- reply models (what the server must send back) ----------------------------------------
+class _Reply(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
+
+
+class _MatchReply(_Reply):
+    match: bool
+    confidence: float = Field(ge=0.0, le=1.0)
+
+
+class _HoldsReply(_Reply):
+    holds: bool
+    confidence: float = Field(ge=0.0, le=1.0)
+
+
+class _AttributeReply(_Reply):
+    kind: AttributeKind
+    value: str = Field(min_length=1)
+    relation: str | None = None
+
+
+class _ParseReply(_Reply):
+    granularity: Granularity
+    category: str = Field(min_length=1)
+    room_type: str | None = None
+    region_description: str | None = None
+    attributes: tuple[_AttributeReply, ...] = ()
+
+    def goal(self, category: str, room_type: str | None) -> Goal:
+        """The core goal with the given (canonical) names."""
+        attrs = tuple(
+            AttributeSpec(
+                kind=a.kind,
+                value=a.value.strip().lower(),
+                relation=(a.relation or "near") if a.kind == "relation" else None,
+            )
+            for a in self.attributes
+        )
+        region = (self.region_description or "").strip() or None
+        return Goal(
+            granularity=self.granularity,
+            category=category,
+            room_type=room_type,
+            region_description=region,
+            attributes=attrs,
+        )
+
+
+class OpenAIVLM:
+    """The VLM queries of SAP-Nav (room, region, sufficiency, verification) and the LLM parser.
+
+    ``vocabulary`` constrains room types and canonicalises parsed names (the package
+    vocabulary by default). Token usage of every HTTP reply goes to the stats bound with
+    :meth:`bind_stats` under the suite's query names.
+    """
+
+    def __init__(self, config: OpenAIConfig, vocabulary: Vocabulary | None = None) -> None:
+        self.config = config
+        self.vocabulary = vocabulary if vocabulary is not None else load_vocabulary()
+        self._stats: CallStats | None = None
+        self.client = ChatClient(config, on_usage=self._record_usage)
+
+    def __repr__(self) -> str:
+        return f"OpenAIVLM(url={self.config.chat_url!r}, model={self.config.model!r})"
+
+    def bind_stats(self, stats: CallStats) -> None:
+        """Record token usage into ``stats`` (the suite calls this once)."""
+        self._stats = stats
+
+    def _record_usage(self, query: str, usage: Usage) -> None:
+        if self._stats is not None:
+            self._stats.add_tokens(query, usage.prompt_tokens, usage.completion_tokens)
+
+    # -- message building -----------------------------------------------------------------
+    def _image(self, rgb: Any, max_side: int | None = None) -> dict[str, Any]:
+        url = encode_image(rgb, max_side or self.config.image_max_side, self.config.jpeg_quality)
+        return {"type": "image_url", "image_url": {"url": url}}
+
+    def _messages(
+        self, text: str, images: Sequence[dict[str, Any]], schema: dict[str, Any]
+    ) -> list[dict[str, Any]]:
+        if not self.config.use_json_schema:
+            text += (
+                "\n\nReply with only a JSON object that matches this JSON schema:\n"
+                + json.dumps(schema)
+            )
+        content: list[dict[str, Any]] = [{"type": "text", "text": text}, *images]
+        return [
+            {"role": "system", "content": SYSTEM_PROMPT},
+            {"role": "user", "content": content},
+        ]
+
+    def _views_image(self, views: Sequence[Observation]) -> dict[str, Any]:
+        if not views:
+            raise InputError("at least one view is needed", field="views")
+        pano = stitch_views([v.rgb for v in views], self.config.image_max_side)
+        return self._image(pano, 2 * self.config.image_max_side)
+
+    def _candidate_images(self, obs: Observation, cand: Detection) -> list[dict[str, Any]]:
+        return [
+            self._image(highlight_candidate(obs.rgb, cand)),
+            self._image(crop_candidate(obs.rgb, cand)),
+        ]
+
+    # -- RoomClassifier -------------------------------------------------------------------
+    def classify_room(self, views: Sequence[Observation]) -> RoomClassification:
+        """Room types of a stitched snapshot, constrained to the vocabulary's room types."""
+        image = self._views_image(views)
+        rooms = self.vocabulary.room_types
+        text = load_prompt("classify_room").format(n_views=len(views), room_types=", ".join(rooms))
+        schema = room_schema(rooms)
+
+        def build(data: dict[str, Any]) -> RoomClassification:
+            raw = RoomClassification.model_validate(data)
+            best: dict[str, float] = {}
+            for r in raw.room_types:
+                try:
+                    name = self.vocabulary.canonical_room_type(r.room_type)
+                except UnknownCategoryError as exc:
+                    raise AnswerRejectedError(
+                        f"room_type {r.room_type!r} is not one of the allowed room types"
+                    ) from exc
+                best[name] = max(best.get(name, 0.0), r.confidence)
+            return RoomClassification(
+                room_types=tuple(RoomTypeScore(room_type=k, confidence=v) for k, v in best.items())
+            )
+
+        data, _ = self.client.complete_json(
+            "classify_room",
+            self._messages(text, [image], schema),
+            schema,
+            "classify_room",
+            validate=build,
+        )
+        return build(data)
+
+    # -- RegionMatcher --------------------------------------------------------------------
+    def match_region(self, views: Sequence[Observation], description: str) -> RegionMatch:
+        """Whether a room's snapshot matches a region description."""
+        if not description.strip():
+            raise InputError("empty region description", field="description")
+        image = self._views_image(views)
+        text = load_prompt("match_region").format(n_views=len(views), description=description)
+        data, _ = self.client.complete_json(
+            "match_region",
+            self._messages(text, [image], MATCH_SCHEMA),
+            MATCH_SCHEMA,
+            "match_region",
+            validate=_MatchReply.model_validate,
+        )
+        reply = _MatchReply.model_validate(data)
+        return RegionMatch(match=reply.match, confidence=reply.confidence)
+
+    # -- SufficiencyScorer ----------------------------------------------------------------
+    def score_view(self, observation: Observation, candidate: Detection) -> Sufficiency:
+        """Visibility and perspective (1–5 each) of the highlighted candidate."""
+        images = self._candidate_images(observation, candidate)
+        text = load_prompt("sufficiency").format(category=candidate.label)
+        data, _ = self.client.complete_json(
+            "sufficiency",
+            self._messages(text, images, SUFFICIENCY_SCHEMA),
+            SUFFICIENCY_SCHEMA,
+            "sufficiency",
+            validate=Sufficiency.model_validate,
+        )
+        return Sufficiency.model_validate(data)
+
+    # -- TargetVerifier -------------------------------------------------------------------
+    def verify(
+        self,
+        observation: Observation,
+        candidate: Detection,
+        category: str,
+        attributes: Sequence[AttributeSpec] = (),
+    ) -> Verification:
+        """Category check, then one check per attribute (skipped if the category fails)."""
+        if not category.strip():
+            raise InputError("empty category", field="category")
+        images = self._candidate_images(observation, candidate)
+        text = load_prompt("verify_category").format(category=category)
+        data, _ = self.client.complete_json(
+            "verify",
+            self._messages(text, images, MATCH_SCHEMA),
+            MATCH_SCHEMA,
+            "verify_category",
+            validate=_MatchReply.model_validate,
+        )
+        cat = _MatchReply.model_validate(data)
+        if not cat.match:
+            return Verification(category_match=False, confidence=cat.confidence)
+        verdicts: list[AttributeVerdict] = []
+        for attr in attributes:
+            text = load_prompt("verify_attribute").format(
+                category=category, kind=attr.kind, attribute=attr.phrase()
+            )
+            data, _ = self.client.complete_json(
+                "verify",
+                self._messages(text, images, HOLDS_SCHEMA),
+                HOLDS_SCHEMA,
+                "verify_attribute",
+                validate=_HoldsReply.model_validate,
+            )
+            held = _HoldsReply.model_validate(data)
+            verdicts.append(
+                AttributeVerdict(attribute=attr, holds=held.holds, confidence=held.confidence)
+            )
+        return Verification(
+            category_match=True, confidence=cat.confidence, attributes=tuple(verdicts)
+        )
+
+    # -- InstructionParser ----------------------------------------------------------------
+    def parse(self, instruction: str) -> ParsedGoal:
+        """Instruction → core ``Goal``; names canonicalised through the vocabulary.
+
+        Raises ``UnknownCategoryError`` (an ``InputError``) naming the value and its nearest
+        vocabulary entries when the parsed category or room type is unknown.
+        """
+        if not instruction.strip():
+            raise InputError("empty instruction", field="instruction")
+        v = self.vocabulary
+        text = load_prompt("parse_instruction").format(
+            instruction=instruction.strip(),
+            categories=", ".join(v.categories),
+            room_types=", ".join(v.room_types),
+            colours=", ".join(v.colours),
+            materials=", ".join(v.materials),
+            sizes=", ".join(v.sizes),
+            shapes=", ".join(v.shapes),
+        )
+        schema = parse_schema()
+
+        def check(data: dict[str, Any]) -> Goal:
+            reply = _ParseReply.model_validate(data)
+            # Level consistency (a room goal names a room) is the model's job: re-ask if not.
+            return reply.goal(reply.category, reply.room_type)
+
+        data, _ = self.client.complete_json(
+            "parse",
+            self._messages(text, [], schema),
+            schema,
+            "parse_instruction",
+            validate=check,
+        )
+        reply = _ParseReply.model_validate(data)
+        try:
+            category = v.canonical_category(reply.category)
+            room = v.canonical_room_type(reply.room_type) if reply.room_type else None
+        except UnknownCategoryError as exc:
+            raise UnknownCategoryError(f"{exc} (parsed from instruction {instruction!r})") from exc
+        goal = reply.goal(category, room)
+        log.debug("parsed %r → %s", instruction, goal)
+        return goal
