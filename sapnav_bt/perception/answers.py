@@ -158,7 +158,8 @@ class SceneLogits(BaseModel):
         """Softmax over room types per patch."""
         z = self.logits - self.logits.max(axis=2, keepdims=True)
         e = np.exp(z)
-        return (e / e.sum(axis=2, keepdims=True)).astype(np.float32)
+        out: npt.NDArray[np.float32] = (e / e.sum(axis=2, keepdims=True)).astype(np.float32)
+        return out
 
 
 class QueryStats(BaseModel):

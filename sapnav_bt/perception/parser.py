@@ -165,7 +165,7 @@ class RuleBasedParser:
             else:
                 i += 1
                 continue
-            spec = AttributeSpec(kind=kind, value=value)  # type: ignore[arg-type]
+            spec = AttributeSpec(kind=kind, value=value)
             if spec not in attrs:
                 attrs.insert(len([a for a in attrs if a.kind != "relation"]), spec)
         return category, attrs

@@ -141,7 +141,8 @@ def _line_of_sight(
     tall = raster.top[r, c] > height
     own = (raster.layer_id[r, c] == target_iid).any(axis=-1)
     blocked = tall & ~own
-    return ~blocked.any(axis=1)
+    clear: npt.NDArray[np.bool_] = ~blocked.any(axis=1)
+    return clear
 
 
 def view_points_for(
@@ -158,8 +159,8 @@ def view_points_for(
     x1, y1 = poly.max(axis=0) + radius
     gx = np.arange(math.floor(x0 / spacing), math.ceil(x1 / spacing) + 1) * spacing
     gy = np.arange(math.floor(y0 / spacing), math.ceil(y1 / spacing) + 1) * spacing
-    xx, yy = np.meshgrid(gx, gy)
-    xx, yy = xx.ravel(), yy.ravel()
+    mx, my = np.meshgrid(gx, gy)
+    xx, yy = mx.ravel(), my.ravel()
     # distance from each lattice point to the footprint polygon (convex)
     d = _distance_to_polygon(xx, yy, poly)
     keep = d <= radius
@@ -249,7 +250,7 @@ def _instance_description(
     for combo in combos:
         if all(any(o.attributes[k] != obj.attributes[k] for k in combo) for o in others):
             ks = sorted(combo, key=order.__getitem__)
-            attrs = tuple(AttributeSpec(kind=k, value=obj.attributes[k]) for k in ks)  # type: ignore[arg-type]
+            attrs = tuple(AttributeSpec(kind=k, value=obj.attributes[k]) for k in ks)
             words = " ".join(obj.attributes[k] for k in ks)
             return f"{words} {obj.category}", attrs
     # a relation to a nearby object that no other instance is near
@@ -326,7 +327,7 @@ def generate_episodes(
     episodes: list[Episode] = []
     for level in levels:
         candidates = makers[level](scene, rng)
-        rng.shuffle(candidates)  # type: ignore[arg-type]
+        candidates = [candidates[i] for i in rng.permutation(len(candidates))]
         made = 0
         seen: set[str] = set()
         for goal, instruction, targets, info in candidates:

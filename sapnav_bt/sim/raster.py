@@ -67,7 +67,8 @@ class WorldRaster:
     def n_layers(self) -> npt.NDArray[np.int8]:
         """Number of occupied layers per cell."""
         diff = np.diff(self.layer_top, axis=2, prepend=0.0) > 0
-        return diff.sum(axis=2).astype(np.int8)
+        out: npt.NDArray[np.int8] = diff.sum(axis=2).astype(np.int8)
+        return out
 
     def instance_at_height(
         self, rows: npt.NDArray[np.int64], cols: npt.NDArray[np.int64], z: npt.NDArray[np.float64]

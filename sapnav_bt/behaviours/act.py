@@ -1,0 +1,95 @@
+"""Acting leaves that end an episode or approach a target: Approach, StepBudget, GiveUp."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from ..core.errors import PlanningError
+from ..core.types import Action
+from .base import SapNavBehaviour
+
+
+class Approach(SapNavBehaviour):
+    """Go to a navigable point within ``approach_distance`` of a candidate, face it, STOP.
+
+    Reads the candidate id from ``key`` (``candidate`` for the VLFM baseline, ``accepted``
+    for SAP-Nav's GoToAccepted). RUNNING while moving; SUCCESS once STOP is emitted;
+    FAILURE when the candidate is gone or unreachable (it is then blacklisted).
+    """
+
+    READS = ("observation", "world", "config", "candidate", "accepted")
+    WRITES = ("stop_reason", "events")
+    ACTS = True
+
+    def __init__(self, name: str | None = None, key: str = "candidate") -> None:
+        super().__init__(name)
+        if key not in ("candidate", "accepted"):
+            raise ValueError("key must be 'candidate' or 'accepted'")
+        self.key = key
+
+    def update(self) -> Status:
+        """One approach step."""
+        cid = self.bb.get(self.key)
+        world = self.bb.require("world")
+        if cid is None or world.objects.get(cid) is None:
+            self.feedback_message = "no candidate"
+            return Status.FAILURE
+        obs = self.bb.require("observation")
+        config = self.bb.require("config")
+        cand = world.objects.get(cid)
+        goals = world.approach_points(cand, config.mapping.approach_distance)
+        if not goals:
+            world.blacklist(cid, "no navigable point near it")
+            self.event(f"candidate {cid}: no navigable approach point")
+            return Status.FAILURE
+        try:
+            action = world.step_toward(obs.pose, goals, tolerance=0.1)
+        except PlanningError as exc:
+            world.blacklist(cid, f"unreachable: {exc}")
+            self.event(f"candidate {cid} unreachable")
+            return Status.FAILURE
+        if action is None:
+            turn = world.face(obs.pose, cand.centre)
+            if turn is not None:
+                self.emit(turn, f"facing candidate {cid}")
+                return Status.RUNNING
+            self.bb.set("stop_reason", f"reached candidate {cid}")
+            self.emit(Action.STOP, f"at candidate {cid}")
+            return Status.SUCCESS
+        self.emit(action, f"approaching candidate {cid}")
+        return Status.RUNNING
+
+
+class StepBudget(SapNavBehaviour):
+    """STOP when the step budget is spent (SUCCESS); FAILURE while steps remain."""
+
+    READS = ("step", "config")
+    WRITES = ("stop_reason",)
+    ACTS = True
+
+    def update(self) -> Status:
+        """Check the budget."""
+        step = int(self.bb.get("step") or 0)
+        budget = self.bb.require("config").agent.max_steps
+        if step < budget - 1:
+            return Status.FAILURE
+        self.bb.set("stop_reason", "step budget")
+        self.emit(Action.STOP, "step budget spent")
+        return Status.SUCCESS
+
+
+class GiveUp(SapNavBehaviour):
+    """STOP because nothing is left to do (no frontier, no candidate); always SUCCESS."""
+
+    WRITES = ("stop_reason",)
+    ACTS = True
+
+    def __init__(self, name: str | None = None, reason: str = "nothing left to explore") -> None:
+        super().__init__(name)
+        self.reason = reason
+
+    def update(self) -> Status:
+        """Emit STOP."""
+        self.bb.set("stop_reason", self.reason)
+        self.emit(Action.STOP, self.reason)
+        return Status.SUCCESS

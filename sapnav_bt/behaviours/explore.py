@@ -1,0 +1,84 @@
+"""Exploration leaves: the initial panorama and frontier exploration."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from ..core.errors import PlanningError
+from ..core.types import Action
+from .base import SapNavBehaviour
+
+
+class InitialPanorama(SapNavBehaviour):
+    """Turn in place ``turns`` times (12 × 30° = a full circle); RUNNING while turning."""
+
+    READS = ("world",)
+    WRITES = ("events",)
+    ACTS = True
+
+    def __init__(self, name: str | None = None, turns: int = 12) -> None:
+        super().__init__(name)
+        self.turns = turns
+        self._done = 0
+
+    def initialise(self) -> None:
+        """Start counting turns."""
+        self._done = 0
+
+    def update(self) -> Status:
+        """One turn, or SUCCESS when the circle is complete."""
+        if self._done >= self.turns:
+            return Status.SUCCESS
+        self._done += 1
+        self.emit(Action.TURN_LEFT, f"panorama {self._done}/{self.turns}")
+        return Status.RUNNING
+
+
+class Explore(SapNavBehaviour):
+    """Step toward the best frontier of the value map (VLFM's hysteresis); FAILURE if none.
+
+    RUNNING while it moves. A frontier the planner cannot reach is skipped for the rest of
+    the episode.
+    """
+
+    READS = ("observation", "world")
+    WRITES = ("frontier", "events")
+    ACTS = True
+
+    def __init__(self, name: str | None = None) -> None:
+        super().__init__(name)
+        self._unreachable: set[int] = set()
+
+    def update(self) -> Status:
+        """One exploration step."""
+        obs = self.bb.require("observation")
+        world = self.bb.require("world")
+        previous = self.bb.get("frontier")
+        for _ in range(5):
+            frontier = world.best_frontier(previous, exclude=self._unreachable)
+            if frontier is None:
+                self.bb.set("frontier", None)
+                self.feedback_message = "no frontier left"
+                return Status.FAILURE
+            try:
+                action = world.step_toward(obs.pose, [frontier.waypoint], tolerance=0.25)
+            except PlanningError as exc:
+                self._unreachable.add(frontier.id)
+                self.event(f"frontier {frontier.id} unreachable: {exc}")
+                previous = None
+                continue
+            if frontier.id != previous:
+                self.event(f"frontier {frontier.id} at {frontier.waypoint[0]:.2f},"
+                           f"{frontier.waypoint[1]:.2f}")
+            self.bb.set("frontier", frontier.id)
+            if action is None:  # reached the frontier point: look around by turning
+                action = Action.TURN_LEFT
+                world.mark_frontier_visited(frontier)
+            self.emit(action, f"frontier {frontier.id}")
+            return Status.RUNNING
+        self.feedback_message = "no reachable frontier"
+        return Status.FAILURE
+
+    def reset_episode(self) -> None:
+        """Forget unreachable frontiers (a new episode)."""
+        self._unreachable.clear()

@@ -1,0 +1,64 @@
+"""The standard keys of a navigation agent's blackboard (registered in ``SCHEMA``).
+
+Types are checked on every write. Leaves are listed by class name; ``runner`` is the episode
+loop (``sapnav_bt.trees.agent.NavAgent``).
+"""
+
+from __future__ import annotations
+
+from ..core.config import SapNavConfig
+from ..core.types import Action, Goal, Observation
+from .schema import SCHEMA, KeySpec
+
+ACTING_LEAVES = (
+    "InitialPanorama",
+    "Explore",
+    "Approach",
+    "GoToAccepted",
+    "RoomSnapshot",
+    "Reposition",
+    "RepositionRetry",
+    "StopNow",
+    "StepBudget",
+    "GiveUp",
+)
+
+
+def _register() -> None:
+    specs = [
+        KeySpec("observation", "Observation", "the observation of this step",
+                writers=("runner",), types=(Observation,)),
+        KeySpec("step", "int", "index of this step (0 at reset)", writers=("runner",),
+                types=(int,)),
+        KeySpec("instruction", "str", "the instruction text", writers=("runner",),
+                types=(str,)),
+        KeySpec("goal", "Goal", "the parsed goal (category, room, region, attributes)",
+                writers=("runner",), types=(Goal,)),
+        KeySpec("config", "SapNavConfig", "all settings", writers=("runner",),
+                types=(SapNavConfig,)),
+        KeySpec("action", "Action | None",
+                "the one action of this tick; the runner clears it before each tick",
+                writers=("runner", *ACTING_LEAVES, "*"), types=(Action,)),
+        KeySpec("perception", "PerceptionSuite", "the perception models (counted, cached)",
+                writers=("runner",)),
+        KeySpec("world", "WorldModel",
+                "agent-side maps, planner and controller (sapnav_bt.mapping.world)",
+                writers=("runner",)),
+        KeySpec("candidate", "int | None",
+                "id of the object-map candidate under consideration",
+                writers=("DetectCandidate", "SpatialQuery", "Verify", "runner"), types=(int,)),
+        KeySpec("accepted", "int | None", "id of the accepted target candidate",
+                writers=("DetectCandidate", "Verify", "runner"), types=(int,)),
+        KeySpec("frontier", "int | None", "id of the frontier being explored",
+                writers=("Explore", "runner"), types=(int,)),
+        KeySpec("stop_reason", "str | None", "why the agent called STOP",
+                writers=("Approach", "GoToAccepted", "StepBudget", "GiveUp", "StopNow",
+                         "runner"), types=(str,)),
+        KeySpec("events", "list[str]", "notable events of this episode (for logs and viz)",
+                writers=("*",), types=(list,)),
+    ]
+    for s in specs:
+        SCHEMA.register(s)
+
+
+_register()

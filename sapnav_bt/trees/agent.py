@@ -1,0 +1,138 @@
+"""NavAgent: a behaviour tree, its blackboard namespace and its services, as one agent.
+
+One tick = one environment step: the agent writes the observation to its blackboard, ticks
+the tree once and reads exactly one action back. A tick that yields no action is an error
+(``TreeError``), never a silent STOP.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import py_trees
+from py_trees.behaviour import Behaviour
+
+from ..blackboard import TypedClient, clear_namespace, new_namespace
+from ..core.config import SapNavConfig
+from ..core.errors import TreeError
+from ..core.types import Action, Goal, Intrinsics, Observation
+from ..mapping.world import WorldModel
+from ..perception.suite import PerceptionSuite
+from .builders import build_tree
+
+log = logging.getLogger(__name__)
+
+RUNNER_KEYS = (
+    "observation", "step", "instruction", "goal", "config", "action", "perception", "world",
+    "candidate", "accepted", "frontier", "stop_reason", "events",
+)
+
+
+@dataclass
+class TickRecord:
+    """What one tick did: the action, and each visited node's status and feedback."""
+
+    step: int
+    action: Action
+    statuses: dict[str, tuple[str, str]] = field(default_factory=dict)
+
+
+class NavAgent:
+    """Runs a named tree for each episode's parsed goal."""
+
+    def __init__(
+        self,
+        tree: str,
+        perception: PerceptionSuite,
+        intrinsics: Intrinsics,
+        config: SapNavConfig | None = None,
+        camera_height: float | None = None,
+        depth_range: tuple[float, float] | None = None,
+        tree_factory: Callable[[Goal], Behaviour] | None = None,
+    ) -> None:
+        self.tree_name = tree
+        self.config = config or SapNavConfig()
+        self.perception = perception
+        self.intrinsics = intrinsics
+        self.camera_height = camera_height or self.config.camera.height_m
+        self.depth_range = depth_range or (self.config.camera.min_depth,
+                                           self.config.camera.max_depth)
+        self.namespace = new_namespace()
+        self._bb = TypedClient("runner", self.namespace, reads=RUNNER_KEYS, writes=RUNNER_KEYS)
+        self._tree_factory = tree_factory
+        self.root: Behaviour | None = None
+        self.world: WorldModel | None = None
+        self.goal: Goal | None = None
+        self.step = 0
+        self.tick_listeners: list[Callable[[NavAgent, TickRecord], None]] = []
+
+    # -- episode -------------------------------------------------------------------------
+    def reset(self, instruction: str, first: Observation) -> Goal:
+        """Parse the instruction, build the tree for its granularity and fresh maps."""
+        self.perception.reset_episode()
+        goal = self.perception.parse(instruction)
+        self.goal = goal
+        self.root = (self._tree_factory(goal) if self._tree_factory
+                     else build_tree(self.tree_name, goal.granularity, self.config))
+        for node in self.root.iterate():
+            node.setup(namespace=self.namespace)
+        self.world = WorldModel(self.config, self.intrinsics, self.camera_height,
+                                self.depth_range, first.pose)
+        for key in ("candidate", "accepted", "frontier", "stop_reason", "action"):
+            self._bb.set(key, None)
+        self._bb.set("events", [])
+        self._bb.set("instruction", instruction)
+        self._bb.set("goal", goal)
+        self._bb.set("config", self.config)
+        self._bb.set("perception", self.perception)
+        self._bb.set("world", self.world)
+        self.step = 0
+        log.info("agent %s: tree %s for %s goal %r", self.namespace, self.tree_name,
+                 goal.granularity.value, goal.category)
+        return goal
+
+    def act(self, observation: Observation) -> Action:
+        """One tick: write the observation, tick the tree, read back exactly one action."""
+        if self.root is None:
+            raise TreeError("NavAgent.act() before reset()")
+        self._bb.set("observation", observation)
+        self._bb.set("step", observation.step)
+        self._bb.set("action", None)
+        self.root.tick_once()
+        action = self._bb.get("action")
+        if action is None:
+            raise TreeError(
+                f"tick {observation.step} of tree {self.tree_name!r} produced no action "
+                f"(root status {self.root.status.name}); every tick must emit exactly one"
+            )
+        record = TickRecord(observation.step, action, self.statuses())
+        for cb in self.tick_listeners:
+            cb(self, record)
+        self.step += 1
+        return Action(action)
+
+    def statuses(self) -> dict[str, tuple[str, str]]:
+        """Each node's status and feedback message after the last tick."""
+        assert self.root is not None
+        return {n.name: (n.status.name, n.feedback_message) for n in self.root.iterate()}
+
+    def unicode_tree(self) -> str:
+        """The tree with statuses, as py_trees displays it."""
+        assert self.root is not None
+        return str(py_trees.display.unicode_tree(self.root, show_status=True))
+
+    def blackboard_value(self, key: str) -> object:
+        """Read any standard key of this agent's namespace (for runners and viz)."""
+        return self._bb.get(key)
+
+    def close(self) -> None:
+        """Release this agent's blackboard namespace."""
+        clear_namespace(self.namespace)
+
+    def __enter__(self) -> NavAgent:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
