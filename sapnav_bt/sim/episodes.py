@@ -538,3 +538,78 @@ def load_episodes(path: str | Path) -> list[Episode]:
         ids.add(ep.episode_id)
         out.append(ep)
     return out
+
+
+# -- episodes from a free instruction ------------------------------------------------------
+
+
+def region_spec_from_text(description: str) -> RegionSpec:
+    """Read a region description like "a red armchair" into a :class:`RegionSpec`."""
+    from ..core.vocabulary import load_vocabulary
+
+    voc = load_vocabulary()
+    words = [w for w in description.lower().replace("-", " ").split() if w not in ("a", "an", "the")]
+    for n in (3, 2, 1):
+        for i in range(len(words) - n, -1, -1):
+            phrase = " ".join(words[i : i + n])
+            if voc.is_category(phrase):
+                attrs = tuple(("colour", w) for w in words[:i] if w in voc.colours)
+                return RegionSpec(voc.canonical_category(phrase), attrs)
+    raise ValueError(f"no object category in region description {description!r}")
+
+
+def episode_for_goal(
+    house: House,
+    instruction: str,
+    goal: Goal,
+    seed: int = 0,
+    house_ref: HouseRef | None = None,
+    config: SapNavConfig | None = None,
+    start: Pose | None = None,
+) -> Episode:
+    """An episode for a user's instruction: targets from the ground truth of ``goal``.
+
+    ``goal`` is the reference parse (evaluation code parses the instruction for it); the
+    start pose is drawn as for generated episodes unless given. Raises ``ValueError`` when
+    nothing in the house satisfies the goal.
+    """
+    cfg = config or SapNavConfig()
+    scene = _scene(house, cfg)
+    region = (region_spec_from_text(goal.region_description)
+              if goal.granularity == Granularity.REGION and goal.region_description else None)
+    ids = matching_targets(house, goal, region)
+    targets = scene.reachable(ids)
+    if not targets:
+        raise ValueError(f"nothing in {house.name} satisfies {instruction!r} "
+                         f"({len(ids)} matching objects, none with a view point)")
+    rng = np.random.default_rng(seed)
+    if start is None:
+        found = _start_pose(scene, targets, rng, p_other_room=0.85)
+        if found is None:
+            raise ValueError("no start pose 1-30 m from the targets")
+        start, dist = found
+    else:
+        sources = [vp for t in targets for vp in scene.view_points[t]]
+        dist = scene.nav.distance_field(sources).value(start.x, start.y)
+        if not math.isfinite(dist):
+            raise ValueError(f"start ({start.x}, {start.y}) cannot reach any target")
+    info: dict[str, Any] = {}
+    if region is not None:
+        info = {"region_has": {"category": region.category, "attributes": dict(region.attributes)}}
+    if house_ref is None:
+        house_ref = HouseRef(seed=house.seed) if house.seed is not None else HouseRef(path="?")
+    return Episode(
+        episode_id=f"{house.name}-custom-{seed}",
+        house=house_ref,
+        start=start,
+        instruction=instruction,
+        granularity=goal.granularity,
+        goal=goal,
+        target_ids=tuple(targets),
+        view_points=tuple(vp for t in targets for vp in scene.view_points[t]),
+        geodesic_distance=round(float(dist), 4),
+        max_steps=cfg.agent.max_steps,
+        success_distance=cfg.agent.success_distance,
+        seed=seed,
+        info=info,
+    )

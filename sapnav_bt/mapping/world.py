@@ -1,0 +1,243 @@
+"""WorldModel: the agent's maps, planner and controller behind one service object.
+
+Leaves reach every map through this facade on the blackboard (key ``world``): it updates the
+geometric maps once per step, paints value-map scores, fuses detections into candidates,
+extracts frontiers (once per step, cached), plans and turns a plan into one discrete action,
+and keeps the blacklist of rejected candidates.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..core.config import SapNavConfig
+from ..core.errors import PlanningError
+from ..core.types import Action, Intrinsics, Observation, Pose, wrap_angle
+from ..perception.answers import Detection
+from .blacklist import Blacklist, BlacklistEntry
+from .controller import Controller
+from .frontiers import Frontier, FrontierTracker
+from .grid_maps import MapStack
+from .height_map import HeightMap
+from .object_map import ObjectCandidate, ObjectMap
+from .obstacle_map import ObstacleMap, UpdateInfo
+from .planner import Path, Planner
+from .value_map import ValueMap
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class StepTimings:
+    """Milliseconds spent per map phase in the last step (for benchmarks and viz)."""
+
+    phases: dict[str, float] = field(default_factory=dict)
+
+
+class _Objects:
+    """The object map, with ``get`` returning ``None`` for unknown ids (leaf-friendly)."""
+
+    def __init__(self, inner: ObjectMap) -> None:
+        self.inner = inner
+
+    def candidates(self, label: str | None = None) -> list[ObjectCandidate]:
+        """All candidates, or those of one label."""
+        return self.inner.candidates(label)
+
+    def get(self, candidate_id: int) -> ObjectCandidate | None:
+        """The candidate, or ``None`` when unknown or removed."""
+        return self.inner.get(candidate_id) if candidate_id in self.inner else None
+
+
+class WorldModel:
+    """All agent-side maps of one episode, on one growing grid."""
+
+    def __init__(
+        self,
+        config: SapNavConfig,
+        intrinsics: Intrinsics,
+        camera_height: float,
+        depth_range: tuple[float, float],
+        start: Pose,
+    ) -> None:
+        mc = config.mapping
+        self.config = config
+        self.intrinsics = intrinsics
+        self.camera_height = camera_height
+        self.min_depth, self.max_depth = depth_range
+        self.maps = MapStack(mc.resolution, (start.x, start.y), mc.initial_size_m,
+                             mc.grow_margin_m)
+        radius = config.agent.radius
+        self.obstacles = ObstacleMap(self.maps, intrinsics, camera_height, self.min_depth,
+                                     self.max_depth, radius, mc.obstacles)
+        self.heights = HeightMap(self.maps, min_depth=self.min_depth)
+        self.values = ValueMap(self.maps, intrinsics, self.max_depth, mc.values)
+        self._objects = ObjectMap(self.maps, intrinsics, camera_height, self.max_depth,
+                                  mc.objects)
+        self.objects = _Objects(self._objects)
+        self.planner = Planner(mc.planner, radius)
+        self.controller = Controller(mc.planner, config.agent.turn_angle_deg,
+                                     config.agent.forward_step)
+        self.frontier_tracker = FrontierTracker()
+        self._blacklist = Blacklist()
+        self.version = 0
+        self.step = 0
+        self.last_update: UpdateInfo | None = None
+        self.last_path: Path | None = None
+        self.timings = StepTimings()
+        self._frontiers: list[Frontier] | None = None
+        self._visited_frontiers: list[tuple[float, float]] = []
+
+    # -- per-step updates --------------------------------------------------------------
+    def update(self, obs: Observation) -> UpdateInfo:
+        """Update obstacles, explored area, navigability and heights from one observation."""
+        info = self.obstacles.update(obs.depth, obs.pose)
+        self.heights.update(info.points, info.window)
+        self.last_update = info
+        self.version += 1
+        self.step = obs.step
+        self._frontiers = None
+        self.timings.phases = dict(info.timings_ms)
+        return info
+
+    def update_value(self, score: float, obs: Observation) -> None:
+        """Paint an image–text score over the view cone."""
+        self.values.update(score, obs.depth, obs.pose)
+
+    def add_detections(self, detections: Sequence[Detection], obs: Observation) -> list[int]:
+        """Fuse detections into object candidates; returns the ids touched."""
+        if not detections:
+            return []
+        return self._objects.add(detections, obs.depth, obs.pose, obs.step, obs)
+
+    # -- frontiers ---------------------------------------------------------------------
+    def frontiers(self) -> list[Frontier]:
+        """This step's frontiers (computed once per step)."""
+        if self._frontiers is None:
+            fr = self.frontier_tracker.extract(self.maps,
+                                               self.config.mapping.obstacles.frontier_min_cells)
+            self._frontiers = [f for f in fr if not self._visited(f.waypoint)]
+        return self._frontiers
+
+    def _visited(self, xy: tuple[float, float], radius: float = 0.3) -> bool:
+        return any(math.hypot(xy[0] - a, xy[1] - b) < radius for a, b in self._visited_frontiers)
+
+    def mark_frontier_visited(self, frontier: Frontier) -> None:
+        """A frontier whose waypoint was reached without clearing it is not chosen again."""
+        self._visited_frontiers.append(frontier.waypoint)
+        self._frontiers = None
+
+    def best_frontier(self, previous: int | None, exclude: Iterable[int] = ()) -> Frontier | None:
+        """The frontier to pursue (value map + hysteresis), skipping ``exclude``."""
+        skip = set(exclude)
+        pool = [f for f in self.frontiers() if f.id not in skip]
+        if not pool:
+            return None
+        chosen = self.values.best_frontier([(f.id, f.waypoint) for f in pool], previous)
+        for f in pool:
+            if f.id == chosen:
+                return f
+        return pool[0]
+
+    # -- motion ------------------------------------------------------------------------
+    def plan(self, start: Pose, goals: Sequence[tuple[float, float]], tolerance: float) -> Path:
+        """A path to the nearest reachable goal (``PlanningError`` when none)."""
+        m = self.maps
+        path = self.planner.plan_to_any(m.spec, m["navigable"], m["explored"], m["obstacle"],
+                                        (start.x, start.y), list(goals),
+                                        goal_tolerance=tolerance, map_version=self.version)
+        self.last_path = path
+        return path
+
+    def step_toward(
+        self, pose: Pose, goals: Sequence[tuple[float, float]], tolerance: float = 0.25
+    ) -> Action | None:
+        """One action along a path to the nearest goal, or ``None`` when within tolerance.
+
+        Runs stuck detection: when the last steps made no progress, the controller's
+        recovery action is returned instead.
+        """
+        if not goals:
+            raise PlanningError("no goal to plan to")
+        if min(math.hypot(pose.x - gx, pose.y - gy) for gx, gy in goals) <= tolerance:
+            return None
+        if self.controller.is_stuck():
+            action = self.controller.recovery_action()
+            self.controller.observe(pose, action)
+            return action
+        path = self.plan(pose, goals, tolerance)
+        if path.length_m <= tolerance or len(path.waypoints) < 2:
+            return None
+        action = self.controller.next_action(pose, path)
+        self.controller.observe(pose, action)
+        return action
+
+    def face(self, pose: Pose, target: tuple[float, float]) -> Action | None:
+        """A turn toward ``target``, or ``None`` when already facing it."""
+        return self.controller.face(pose, target)
+
+    def approach_points(
+        self, cand: ObjectCandidate, distance: float, max_points: int = 64
+    ) -> list[tuple[float, float]]:
+        """Navigable, explored cells within ``distance`` of the candidate's footprint."""
+        m = self.maps
+        spec = m.spec
+        rows, cols = cand.rows, cand.cols
+        if rows.size == 0:
+            return []
+        reach = int(math.ceil(distance / spec.resolution)) + 1
+        r0, r1 = max(int(rows.min()) - reach, 0), min(int(rows.max()) + reach + 1, spec.rows)
+        c0, c1 = max(int(cols.min()) - reach, 0), min(int(cols.max()) + reach + 1, spec.cols)
+        ok = m["navigable"][r0:r1, c0:c1] & m["explored"][r0:r1, c0:c1]
+        if not ok.any():
+            return []
+        from scipy.ndimage import distance_transform_edt
+
+        fp = np.ones(ok.shape, dtype=bool)
+        fp[rows - r0, cols - c0] = False
+        d = distance_transform_edt(fp) * spec.resolution
+        good = ok & (d <= distance)
+        rr, cc = np.nonzero(good)
+        if rr.size == 0:
+            return []
+        if rr.size > max_points:
+            idx = np.linspace(0, rr.size - 1, max_points).astype(np.int64)
+            rr, cc = rr[idx], cc[idx]
+        xs, ys = spec.cell_to_world(rr + r0, cc + c0)
+        return [(float(x), float(y)) for x, y in zip(xs, ys, strict=True)]
+
+    # -- blacklist ---------------------------------------------------------------------
+    def blacklist(self, candidate_id: int, reason: str) -> None:
+        """Reject a candidate for the rest of the episode."""
+        cand = self.objects.get(candidate_id)
+        if cand is None:
+            return
+        self._blacklist.add(candidate_id, cand.label, cand.centre[0], cand.centre[1], reason,
+                            self.step)
+        log.debug("blacklisted candidate %d (%s): %s", candidate_id, cand.label, reason)
+
+    def is_blacklisted(self, candidate_id: int) -> bool:
+        """Whether a candidate (or a re-detection near a rejected one) is blacklisted."""
+        cand = self.objects.get(candidate_id)
+        if cand is None:
+            return candidate_id in self._blacklist.entries
+        return self._blacklist.contains(candidate_id, cand.label, cand.centre)
+
+    def blacklist_entries(self) -> list[BlacklistEntry]:
+        """Every rejected candidate."""
+        return list(self._blacklist.entries.values())
+
+    @property
+    def blacklist_store(self) -> Blacklist:
+        """The underlying blacklist."""
+        return self._blacklist
+
+
+def heading_error(pose: Pose, target: tuple[float, float]) -> float:
+    """Signed angle (radians, CCW positive) from the heading to the direction of ``target``."""
+    return wrap_angle(math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw)
