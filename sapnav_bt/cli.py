@@ -6,6 +6,8 @@ Subcommands:
                                              plan + first-person RGB / depth / instance PNGs
   sapnav episodes gen --houses ... --per-level N --out FILE
                                              episodes at the four granularities
+  sapnav run [--house SEED|FILE] [--granularity L] [--instruction TEXT] [--tree NAME] ...
+                                             one episode of a tree in the embedded simulator
 
 The CLI decides what the user sees: it prints results; the package itself only logs.
 """
@@ -147,6 +149,81 @@ def cmd_episodes_gen(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_run(args: argparse.Namespace) -> int:
+    """Run one episode of a tree in the embedded simulator and print its metrics."""
+    from .core.config import SapNavConfig
+    from .core.types import Granularity, HouseRef, Pose
+    from .eval.runner import run_episode
+    from .perception.parser import RuleBasedParser
+    from .perception.sim.factory import make_sim_suite
+    from .sim.env import SimEnv
+    from .sim.episodes import episode_for_goal, generate_episodes
+    from .trees.agent import NavAgent
+    from .trees.builders import tree_names
+
+    if args.tree not in tree_names():
+        raise SapNavError(f"--tree: unknown tree {args.tree!r}; choose from {', '.join(tree_names())}")
+    cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
+    house, seed, path = _load_house(args.house)
+    ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
+    if args.instruction:
+        goal = RuleBasedParser().parse(args.instruction)  # reference parse for the metrics
+        start = Pose(x=args.start[0], y=args.start[1], yaw=args.start[2]) if args.start else None
+        try:
+            episode = episode_for_goal(house, args.instruction, goal, seed=args.seed,
+                                       house_ref=ref, config=cfg, start=start)
+        except ValueError as exc:
+            raise SapNavError(str(exc)) from exc
+    else:
+        level = Granularity(args.granularity)
+        episodes = generate_episodes(house, 1, seed=args.seed, house_ref=ref, config=cfg,
+                                     levels=(level,))
+        if not episodes:
+            raise SapNavError(f"house {house.name} has no {level.value}-level episode; "
+                              "try another --house or --granularity")
+        episode = episodes[0]
+    env = SimEnv(cfg, house_loader=lambda _ref: house)
+    suite = make_sim_suite(args.profile)
+    agent = NavAgent(args.tree, suite, env.intrinsics, cfg, env.camera_height, env.depth_range)
+    recorder = None
+    if args.record:
+        from .viz.recording import EpisodeRecorder
+
+        recorder = EpisodeRecorder(args.record, tree_name=args.tree)
+    print(f"episode {episode.episode_id}: {episode.instruction!r} "
+          f"({episode.granularity.value}, {episode.geodesic_distance:.1f} m from the goal)")
+
+    def on_step(step: int, obs, action, ag) -> None:  # type: ignore[no-untyped-def]
+        if args.show_tree and isinstance(ag, NavAgent):
+            print(f"--- step {step}: {action.name}")
+            print(ag.unicode_tree())
+        if recorder is not None:
+            recorder.log_step(step, obs, action, ag)
+
+    try:
+        result = run_episode(env, agent, episode, on_step=on_step)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    print(f"success: {result.success}")
+    print(f"SPL: {result.spl:.3f}   SoftSPL: {result.soft_spl:.3f}")
+    print(f"steps: {result.steps}   path length: {result.path_length:.2f} m   "
+          f"distance to goal: {result.distance_to_goal:.2f} m")
+    print(f"outcome: {result.failure_cause}" + (f" ({result.error})" if result.error else ""))
+    calls = ", ".join(f"{k} {v}" for k, v in sorted(result.model_calls.items())) or "none"
+    print(f"model calls: {sum(result.model_calls.values())} ({calls})")
+    if args.topdown:
+        from .viz.topdown import draw_episode
+
+        from .sim.topdown import save_png
+
+        print(f"wrote {save_png(args.topdown, draw_episode(env, agent, episode))}")
+    if args.record:
+        print(f"wrote {args.record}")
+    agent.close()
+    return 0 if result.error is None else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``sapnav`` command."""
     p = argparse.ArgumentParser(prog="sapnav", description=__doc__.split("\n\n")[0])
@@ -180,6 +257,24 @@ def build_parser() -> argparse.ArgumentParser:
     eg.add_argument("--out", required=True, help="output file (.json or .jsonl)")
     eg.add_argument("--quiet", action="store_true", help="no progress bar")
     eg.set_defaults(func=cmd_episodes_gen)
+
+    r = sub.add_parser("run", help="run one episode in the embedded simulator")
+    r.add_argument("--house", default="0", help="generator seed or house file (default 0)")
+    r.add_argument("--granularity", default="scene",
+                   choices=["scene", "room", "region", "instance"],
+                   help="level of the generated instruction (ignored with --instruction)")
+    r.add_argument("--instruction", default=None, help="your own instruction text")
+    r.add_argument("--start", type=_parse_pose, default=None,
+                   help="start pose x,y,yaw for --instruction (default: drawn)")
+    r.add_argument("--tree", default="vlfm", help="tree name (sapnav tree list)")
+    r.add_argument("--profile", default="realistic", choices=["perfect", "realistic", "hard"],
+                   help="simulated perception profile")
+    r.add_argument("--config", default=None, help="SapNavConfig YAML")
+    r.add_argument("--seed", type=int, default=0, help="episode seed")
+    r.add_argument("--record", default=None, help="write a rerun recording (.rrd)")
+    r.add_argument("--topdown", default=None, help="write a top-down PNG of the episode")
+    r.add_argument("--show-tree", action="store_true", help="print the tree every tick")
+    r.set_defaults(func=cmd_run)
     return p
 
 
