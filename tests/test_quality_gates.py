@@ -125,10 +125,16 @@ def test_no_print_in_package() -> None:
 
 def test_no_unsafe_loaders() -> None:
     """yaml.safe_load only; no pickle or eval of user files."""
+    import re
+
+    bad = re.compile(
+        r"yaml\.load\(|yaml\.unsafe_load|yaml\.full_load|pickle\.loads?\(|(?<![.\w])eval\(|"
+        r"(?<![.\w])exec\("
+    )
     offenders = []
     for path in PKG.rglob("*.py"):
-        text = path.read_text(encoding="utf-8")
-        for bad in ("yaml.load(", "pickle.load", "eval(", "yaml.unsafe_load", "yaml.full_load"):
-            if bad in text:
-                offenders.append(f"{path.relative_to(ROOT)}: {bad}")
+        for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+            unsafe_torch = "torch.load(" in line and "weights_only=True" not in line
+            if bad.search(line) or (unsafe_torch and not line.lstrip().startswith("``")):
+                offenders.append(f"{path.relative_to(ROOT)}:{i}: {line.strip()}")
     assert not offenders, "unsafe loaders: " + ", ".join(offenders)

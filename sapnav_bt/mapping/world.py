@@ -89,6 +89,7 @@ class WorldModel:
         self.step = 0
         self.last_update: UpdateInfo | None = None
         self.last_path: Path | None = None
+        self.last_detections: list[Detection] = []
         self.timings = StepTimings()
         self._frontiers: list[Frontier] | None = None
         self._visited_frontiers: list[tuple[float, float]] = []
@@ -111,6 +112,7 @@ class WorldModel:
 
     def add_detections(self, detections: Sequence[Detection], obs: Observation) -> list[int]:
         """Fuse detections into object candidates; returns the ids touched."""
+        self.last_detections = list(detections)
         if not detections:
             return []
         return self._objects.add(detections, obs.depth, obs.pose, obs.step, obs)
