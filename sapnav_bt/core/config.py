@@ -89,7 +89,9 @@ class ValueMapConfig(_Section):
     """VLFM's value map: cos² confidence over the view cone, confidence-weighted fusion."""
 
     confidence_floor: float = Field(
-        0.35, ge=0.0, le=1.0,
+        0.35,
+        ge=0.0,
+        le=1.0,
         description="new values with c_new below this and below c_old are ignored (VLFM)",
     )
     frontier_value_radius: float = Field(0.5, gt=0.0, description="median radius (m)")
@@ -144,6 +146,67 @@ class MappingConfig(_Section):
     )
 
 
+class QSSRConfig(_Section):
+    """Queryable Spatial-Semantic Representation (SAP-Nav S1–S3); choices in the docs."""
+
+    door_window: int = Field(
+        10, ge=1, description="m: door projections are accumulated over this many frames"
+    )
+    door_min_votes: int = Field(
+        3, ge=1, description="a door is confirmed once seen in this many frames of the window"
+    )
+    door_min_score: float = Field(
+        0.3, ge=0.0, le=1.0, description="door detections below this are ignored"
+    )
+    door_merge_distance: float = Field(
+        0.6, gt=0.0, description="door observations closer than this (m) are one door"
+    )
+    door_cut_extension: float = Field(
+        0.15, ge=0.0, description="a door's cut line extends this far (m) past its jambs"
+    )
+    min_room_area_m2: float = Field(
+        1.0, ge=0.0, description="smaller segments are merged into a neighbouring room"
+    )
+    fallback_split_area_m2: float = Field(
+        45.0, gt=0.0, description="door-less spaces larger than this are split (watershed)"
+    )
+    snapshot_frames: int = Field(
+        5, ge=1, le=12, description="N_v: frames of a room snapshot (30° apart, stitched)"
+    )
+    expansion_factor: float = Field(
+        1.5, gt=1.0, description="re-snapshot a room whose area grew by this factor"
+    )
+    expansion_min_m2: float = Field(
+        4.0, ge=0.0, description="...and by at least this many square metres"
+    )
+    field_depth_stride: int = Field(8, ge=1, description="depth subsampling for the Φ update")
+    region_min_confidence: float = Field(
+        0.5, ge=0.0, le=1.0, description="a region match below this confidence counts as no"
+    )
+
+
+class AVVConfig(_Section):
+    """Active Viewpoint Verification; paper values where the paper gives them."""
+
+    tau: int = Field(7, ge=2, le=10, description="sufficiency threshold τ on s ∈ 2..10")
+    ring_radii: tuple[float, ...] = Field(
+        (0.8, 1.2, 1.6, 2.0, 2.4), min_length=1, description="viewpoint rings (m), as the paper"
+    )
+    n_theta: int = Field(24, ge=1, description="N_θ angles per ring, as the paper")
+    max_repositions: int = Field(3, ge=0, description="repositions before the best-s fallback")
+    motion_cost_lambda: float = Field(
+        0.0,
+        ge=0.0,
+        description="extension (off by default): score − λ·path length when choosing v*",
+    )
+    reposition_max_steps: int = Field(
+        60, ge=1, description="give up a reposition that has not arrived after this many steps"
+    )
+    min_candidate_score: float = Field(
+        0.3, ge=0.0, le=1.0, description="detections below this never become candidates"
+    )
+
+
 class SapNavConfig(_Section):
     """All settings of a run."""
 
@@ -151,6 +214,8 @@ class SapNavConfig(_Section):
     agent: AgentConfig = AgentConfig()
     sim: SimConfig = SimConfig()
     mapping: MappingConfig = MappingConfig()
+    qssr: QSSRConfig = QSSRConfig()
+    avv: AVVConfig = AVVConfig()
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> SapNavConfig:
@@ -167,7 +232,9 @@ class SapNavConfig(_Section):
         if data is None:
             data = {}
         if not isinstance(data, dict):
-            raise ConfigError(f"{p}: expected a mapping at the top level, got {type(data).__name__}")
+            raise ConfigError(
+                f"{p}: expected a mapping at the top level, got {type(data).__name__}"
+            )
         return cls.from_dict(data, source=str(p))
 
     @classmethod
