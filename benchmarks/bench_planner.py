@@ -1,0 +1,179 @@
+"""Benchmark ``Planner.plan``: cold (new goal → new fast-marching field) and warm (cached).
+
+Usage: ``python benchmarks/bench_planner.py [--repeats N] [--seed S]``.  Pinned to one core.
+The map is 20 × 15 m at 5 cm (400 × 300 cells): a 4 × 3 block of 5 × 5 m rooms with 0.1 m
+walls, 0.9 m doors between neighbours and random furniture boxes; ``navigable`` is the
+explored free space with more than the agent radius of clearance.  Scenarios:
+
+* cold, fully explored: random start/goal pairs, a new goal every call (worst case window);
+* cold, partly explored: only the left half of the house explored (goal may be in unknown);
+* cold, plan_to_any: 20 random goals at once (frontier selection);
+* warm: the agent walks along the first path, replanning to the same goal every step with
+  an unchanged ``map_version`` (descent + shortcutting only).
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+import time
+from collections.abc import Callable
+
+import numpy as np
+import numpy.typing as npt
+from scipy import ndimage
+
+from sapnav_bt.core.config import PlannerConfig
+from sapnav_bt.core.errors import PlanningError
+from sapnav_bt.core.grid import GridSpec
+from sapnav_bt.mapping.planner import Planner
+
+log = logging.getLogger("bench_planner")
+Bool = npt.NDArray[np.bool_]
+RADIUS = 0.18
+
+
+def house_grid(seed: int) -> tuple[GridSpec, Bool]:
+    """Obstacle cells of a 20 × 15 m house of 12 rooms with doors and furniture."""
+    spec = GridSpec.covering(0.0, 0.0, 20.0, 15.0, 0.05)
+    obstacle = np.zeros(spec.shape, dtype=bool)
+    rng = np.random.default_rng(seed)
+
+    def fill(x0: float, y0: float, x1: float, y1: float, value: bool = True) -> None:
+        r0, c0 = spec.cell_of(x0, y0)
+        r1, c1 = spec.cell_of(x1, y1)
+        obstacle[max(r0, 0) : max(r1, 0), max(c0, 0) : max(c1, 0)] = value
+
+    for x in np.arange(0.0, 20.01, 5.0):  # vertical walls
+        fill(x - 0.05, 0.0, x + 0.05, 15.0)
+    for y in np.arange(0.0, 15.01, 5.0):  # horizontal walls
+        fill(0.0, y - 0.05, 20.0, y + 0.05)
+    for i in range(4):
+        for j in range(3):
+            x0, y0 = 5.0 * i, 5.0 * j
+            if i < 3:  # door east
+                dy = y0 + rng.uniform(0.8, 3.3)
+                fill(x0 + 4.9, dy, x0 + 5.1, dy + 0.9, False)
+            if j < 2:  # door north
+                dx = x0 + rng.uniform(0.8, 3.3)
+                fill(dx, y0 + 4.9, dx + 0.9, y0 + 5.1, False)
+            for _ in range(int(rng.integers(2, 5))):  # furniture, not blocking doors fully
+                w, d = rng.uniform(0.4, 1.6), rng.uniform(0.4, 1.0)
+                fx = x0 + rng.uniform(0.6, 4.4 - w)
+                fy = y0 + rng.uniform(0.6, 4.4 - d)
+                fill(fx, fy, fx + w, fy + d)
+    return spec, obstacle
+
+
+def navigable_of(spec: GridSpec, obstacle: Bool, explored: Bool) -> Bool:
+    """Explored non-obstacle cells with more than the agent radius of clearance."""
+    clearance = ndimage.distance_transform_edt(~obstacle) * spec.resolution
+    out: Bool = explored & ~obstacle & (clearance > RADIUS)
+    return out
+
+
+def random_cells(
+    nav: Bool, spec: GridSpec, n: int, rng: np.random.Generator
+) -> list[tuple[float, float]]:
+    cells = np.argwhere(nav)
+    picks = cells[rng.integers(0, len(cells), n)]
+    xs, ys = spec.cell_to_world(picks[:, 0], picks[:, 1])
+    return [(float(x), float(y)) for x, y in zip(xs, ys, strict=True)]
+
+
+def timed(fn: Callable[..., object], *args: object, **kwargs: object) -> float | None:
+    """Milliseconds one call takes (None when it raised PlanningError)."""
+    t0 = time.perf_counter()
+    try:
+        fn(*args, **kwargs)
+    except PlanningError:
+        return None
+    return (time.perf_counter() - t0) * 1e3
+
+
+def stats(ms: list[float]) -> str:
+    a = np.asarray(ms)
+    return f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {a.max():.2f} | {len(a)}"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--repeats", type=int, default=100)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    logging.basicConfig(level=logging.WARNING)
+    pinned = "no"
+    if hasattr(os, "sched_setaffinity"):
+        cpu = min(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {cpu})
+        pinned = f"cpu {cpu}"
+    spec, obstacle = house_grid(args.seed)
+    full = np.ones(spec.shape, dtype=bool)
+    nav_full = navigable_of(spec, obstacle, full)
+    half = np.zeros(spec.shape, dtype=bool)
+    half[:, : spec.cols // 2] = True
+    nav_half = navigable_of(spec, obstacle, half)
+    rng = np.random.default_rng(args.seed)
+    cfg = PlannerConfig()
+    n = args.repeats
+    print(f"map {spec.rows}x{spec.cols} cells (20 x 15 m at 5 cm), pinned: {pinned}, n={n}\n")
+    print("| scenario | median (ms) | p90 (ms) | max (ms) | n ok |")
+    print("|---|---|---|---|---|")
+
+    for name, nav, exp in (
+        ("cold, fully explored", nav_full, full),
+        ("cold, half explored", nav_half, half),
+    ):
+        planner = Planner(cfg, RADIUS)
+        starts = random_cells(nav, spec, n, rng)
+        goals = random_cells(nav_full, spec, n, rng)
+        ms = []
+        for k, (s, g) in enumerate(zip(starts, goals, strict=True)):
+            t = timed(planner.plan, spec, nav, exp, obstacle, s, g, map_version=k)
+            if t is not None:
+                ms.append(t)
+        print(f"| {name} | {stats(ms)} |")
+
+    planner = Planner(cfg, RADIUS)
+    ms = []
+    for k in range(n):
+        s = random_cells(nav_full, spec, 1, rng)[0]
+        gs = random_cells(nav_full, spec, 20, rng)
+        t = timed(planner.plan_to_any, spec, nav_full, full, obstacle, s, gs, map_version=k)
+        if t is not None:
+            ms.append(t)
+    print(f"| cold, plan_to_any (20 goals) | {stats(ms)} |")
+
+    # warm: walk along paths, replanning to the same goal with the map unchanged
+    planner = Planner(cfg, RADIUS)
+    ms = []
+    lengths = []
+    trips = 0
+    while len(ms) < 5 * n and trips < 50:
+        trips += 1
+        s, g = random_cells(nav_full, spec, 2, rng)
+        try:
+            path = planner.plan(spec, nav_full, full, obstacle, s, g, map_version=10_000 + trips)
+        except PlanningError:
+            continue
+        lengths.append(path.length_m)
+        d = 0.25
+        while d < path.length_m:
+            p = path.point_at(d)
+            t = timed(
+                planner.plan, spec, nav_full, full, obstacle, p, g, map_version=10_000 + trips
+            )
+            if t is not None:
+                ms.append(t)
+            d += 0.25
+    print(f"| warm (cached field, agent walking) | {stats(ms)} |")
+    print(
+        f"\nwarm: {planner.cache_hits} hits / {planner.cache_misses} misses, "
+        f"mean trip {np.mean(lengths):.1f} m; cold FMM is bounded by a travel-cost band of "
+        f"{planner.narrow_factor} x unknown_cost x distance + 1 m"
+    )
+
+
+if __name__ == "__main__":
+    main()

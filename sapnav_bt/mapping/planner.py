@@ -1,0 +1,763 @@
+"""Fast-marching path planner on the agent's maps (explored, navigable, obstacle layers).
+
+Why fast marching: one wave from the goal (or from every goal at once) gives a cost-to-go field
+whose steepest descent is a near-shortest path from *any* start, so replanning every step
+toward the same goal only needs a descent, not a new search.  The planner therefore caches
+the field per goal while the caller's ``map_version`` is unchanged.
+
+Traversability (speed of the wave, in metres of cost per metre):
+
+* explored, navigable, non-obstacle cells: speed 1 (``navigable`` is trusted as the caller's
+  notion of where the agent's centre may be, i.e. already inflated by the agent radius);
+* unexplored, non-obstacle cells farther than ``agent_radius`` from every known obstacle:
+  speed ``1 / unknown_cost`` (crossing unknown space is allowed but costs more);
+* everything else (explored non-navigable cells, obstacles and their margins): masked.
+
+Cost follows the explored area, not the whole map: the field is computed only inside a window
+(the explored bounding box, start and goal, plus ``window_margin_m``), and within a narrow
+band of travel time sized from the start-goal distance (widened to the whole window when the
+start is not reached).  The path is the 8-neighbour steepest descent from the start, then
+shortened by line-of-sight shortcuts that never raise the path's cost.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import logging
+import math
+import time
+from collections import OrderedDict
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+import skfmm
+from scipy import ndimage
+
+from ..core.config import PlannerConfig
+from ..core.errors import InputError, PlanningError
+from ..core.grid import GridSpec
+
+log = logging.getLogger(__name__)
+
+BoolArray = npt.NDArray[np.bool_]
+F64Array = npt.NDArray[np.float64]
+XY = tuple[float, float]
+GoalLike = XY | BoolArray
+
+_SQRT2 = math.sqrt(2.0)
+# 8-neighbourhood: (d_row, d_col, step length in cells)
+_NBRS: tuple[tuple[int, int, float], ...] = (
+    (-1, 0, 1.0),
+    (1, 0, 1.0),
+    (0, -1, 1.0),
+    (0, 1, 1.0),
+    (-1, -1, _SQRT2),
+    (-1, 1, _SQRT2),
+    (1, -1, _SQRT2),
+    (1, 1, _SQRT2),
+)
+
+
+@dataclass(frozen=True)
+class Path:
+    """A planned path.
+
+    ``waypoints`` run from the start (the agent's own position first) to the goal region;
+    ``length_m`` is their polyline length; ``reached_goal_region`` is False when the goal
+    region itself was untraversable and the path ends at the nearest traversable cells
+    instead (within the planner's ``goal_snap_m``); ``cost`` is the travel cost (metres,
+    unexplored metres weighted by ``unknown_cost``).
+    """
+
+    waypoints: list[XY]
+    length_m: float
+    reached_goal_region: bool
+    cost: float
+    goal_index: int = 0
+    """For :meth:`Planner.plan_to_any`: which goal the path leads to (0 otherwise)."""
+
+    @property
+    def end(self) -> XY:
+        """The last waypoint."""
+        return self.waypoints[-1]
+
+    def point_at(self, s: float) -> XY:
+        """The point ``s`` metres along the path (clamped to its ends)."""
+        pts = self.waypoints
+        if s <= 0.0 or len(pts) == 1:
+            return pts[0]
+        for (x0, y0), (x1, y1) in itertools.pairwise(pts):
+            seg = math.hypot(x1 - x0, y1 - y0)
+            if s <= seg and seg > 0.0:
+                t = s / seg
+                return (x0 + t * (x1 - x0), y0 + t * (y1 - y0))
+            s -= seg
+        return pts[-1]
+
+
+@dataclass(eq=False)
+class _Field:
+    """A cost-to-go field on one window of the grid (cached per goal and map version)."""
+
+    r0: int
+    c0: int
+    cost: F64Array  # travel cost to the goal region; inf where unreached or masked
+    slowness: F64Array  # cost per metre of each cell; inf where not traversable
+    seeds: BoolArray  # goal cells the wave started from (cost 0)
+    seed_labels: npt.NDArray[np.int32]  # for several goals: 1 + index of the goal per seed
+    in_goal_region: bool  # False when the seeds were snapped next to an untraversable goal
+    narrow: float  # travel-time band the wave was limited to (0 = whole window)
+    next_cell: dict[int, int] = field(default_factory=dict)  # memoised descent steps
+
+
+class Planner:
+    """Plans paths with the fast marching method on the agent's maps.
+
+    ``config`` gives ``unknown_cost``; ``agent_radius`` (metres) is the clearance kept from
+    known obstacles in unexplored space.  Keywords (defaults chosen for 5 cm maps):
+
+    * ``window_margin_m``: margin around the explored box, start and goals (2 m);
+    * ``start_snap_m``: a start in an untraversable cell restarts from the nearest
+      traversable cell within this distance (0.3 m);
+    * ``goal_snap_m``: an untraversable goal region is replaced by the nearest traversable
+      cells within this distance, with ``reached_goal_region=False`` (0.5 m);
+    * ``cache_size``: cost fields kept (4);
+    * ``fmm_order``: scikit-fmm's finite-difference order (1: faster, accurate enough for
+      descent and shortcut paths);
+    * ``narrow_factor``: the first wave is limited to ``narrow_factor`` times the straight
+      line's cost (unknown or blocked samples weighted by ``unknown_cost``) + 1 m of travel
+      cost, then redone on the whole window if the start was not reached (1.5).
+    """
+
+    def __init__(
+        self,
+        config: PlannerConfig,
+        agent_radius: float,
+        *,
+        window_margin_m: float = 2.0,
+        start_snap_m: float = 0.3,
+        goal_snap_m: float = 0.5,
+        cache_size: int = 4,
+        fmm_order: int = 1,
+        narrow_factor: float = 1.5,
+    ) -> None:
+        if not agent_radius >= 0.0:
+            raise InputError(f"must be >= 0, got {agent_radius}", field="agent_radius")
+        if fmm_order not in (1, 2):
+            raise InputError(f"must be 1 or 2, got {fmm_order}", field="fmm_order")
+        if cache_size < 0:
+            raise InputError(f"must be >= 0, got {cache_size}", field="cache_size")
+        self.config = config
+        self.agent_radius = float(agent_radius)
+        self.window_margin_m = float(window_margin_m)
+        self.start_snap_m = float(start_snap_m)
+        self.goal_snap_m = float(goal_snap_m)
+        self.cache_size = int(cache_size)
+        self.fmm_order = int(fmm_order)
+        self.narrow_factor = float(narrow_factor)
+        self._cache: OrderedDict[tuple[object, ...], _Field] = OrderedDict()
+        self._kernels: dict[float, npt.NDArray[np.uint8]] = {}
+        self.cache_hits = 0
+        self.cache_misses = 0
+        self.fmm_runs = 0
+
+    # -- public API ----------------------------------------------------------------------
+    def plan(
+        self,
+        spec: GridSpec,
+        navigable: BoolArray,
+        explored: BoolArray,
+        obstacle: BoolArray,
+        start: XY,
+        goal: GoalLike,
+        goal_tolerance: float = 0.0,
+        map_version: int | None = None,
+    ) -> Path:
+        """A path from ``start`` to ``goal``: a world point, or a bool mask of goal cells.
+
+        With a point, the goal region is every cell within ``goal_tolerance`` metres of it
+        (at least the goal's own cell); with a mask, its true cells (the tolerance is
+        ignored).  Pass ``map_version`` (any counter the caller bumps whenever the layers
+        change) to reuse the cost field across calls; ``None`` never caches.
+        Raises ``PlanningError`` when no path exists.
+        """
+        self._check_layers(spec, navigable, explored, obstacle)
+        if isinstance(goal, np.ndarray):
+            mask = np.asarray(goal, dtype=bool)
+            if mask.shape != spec.shape:
+                raise InputError(
+                    f"goal mask has shape {mask.shape}, grid has {spec.shape}", field="goal"
+                )
+            if not mask.any():
+                raise PlanningError("goal mask is empty: no goal cell to plan to")
+            digest = hashlib.blake2b(np.packbits(mask).tobytes(), digest_size=16).digest()
+            key: tuple[object, ...] = ("mask", digest)
+            return self._plan(
+                spec, navigable, explored, obstacle, start, key, [], mask, 0.0, map_version
+            )
+        gx, gy = float(goal[0]), float(goal[1])
+        key = ("points", ((round(gx, 6), round(gy, 6)),), round(goal_tolerance, 6))
+        return self._plan(
+            spec,
+            navigable,
+            explored,
+            obstacle,
+            start,
+            key,
+            [(gx, gy)],
+            None,
+            goal_tolerance,
+            map_version,
+        )
+
+    def plan_to_any(
+        self,
+        spec: GridSpec,
+        navigable: BoolArray,
+        explored: BoolArray,
+        obstacle: BoolArray,
+        start: XY,
+        goals: Sequence[XY],
+        goal_tolerance: float = 0.0,
+        map_version: int | None = None,
+    ) -> Path:
+        """A path to whichever of ``goals`` is cheapest to reach (one wave from all goals).
+
+        ``Path.goal_index`` says which goal was chosen.  Raises ``PlanningError`` when none
+        is reachable.
+        """
+        self._check_layers(spec, navigable, explored, obstacle)
+        if len(goals) == 0:
+            raise PlanningError("plan_to_any: no goals given")
+        pts = [(float(g[0]), float(g[1])) for g in goals]
+        key = (
+            "points",
+            tuple((round(x, 6), round(y, 6)) for x, y in pts),
+            round(goal_tolerance, 6),
+        )
+        return self._plan(
+            spec, navigable, explored, obstacle, start, key, pts, None, goal_tolerance, map_version
+        )
+
+    def clear_cache(self) -> None:
+        """Forget every cached cost field."""
+        self._cache.clear()
+
+    # -- planning ------------------------------------------------------------------------
+    def _plan(
+        self,
+        spec: GridSpec,
+        navigable: BoolArray,
+        explored: BoolArray,
+        obstacle: BoolArray,
+        start: XY,
+        goal_key: tuple[object, ...],
+        goal_pts: list[XY],
+        goal_mask: BoolArray | None,
+        tolerance: float,
+        map_version: int | None,
+    ) -> Path:
+        sx, sy = float(start[0]), float(start[1])
+        goal_desc = self._describe_goal(goal_pts, goal_mask, tolerance)
+        srow, scol = spec.cell_of(sx, sy)
+        if not (0 <= srow < spec.rows and 0 <= scol < spec.cols):
+            raise PlanningError(
+                f"start ({sx:.2f}, {sy:.2f}) lies off the map (extent {spec.extent}); "
+                f"grow the map to cover the agent before planning to {goal_desc}"
+            )
+        key = None
+        fld: _Field | None = None
+        if map_version is not None and self.cache_size > 0:
+            key = (map_version, spec, self.agent_radius, *goal_key)
+            fld = self._cache.get(key)
+            if fld is not None and self._start_cell(fld, spec, sx, sy) is None:
+                fld = None  # the start left the cached window / band: recompute
+            if fld is not None:
+                self._cache.move_to_end(key)
+                self.cache_hits += 1
+        if fld is None:
+            self.cache_misses += 1
+            fld = self._compute(
+                spec,
+                navigable,
+                explored,
+                obstacle,
+                (sx, sy),
+                goal_pts,
+                goal_mask,
+                tolerance,
+                goal_desc,
+            )
+            if key is not None:
+                self._cache[key] = fld
+                while len(self._cache) > self.cache_size:
+                    self._cache.popitem(last=False)
+        start_cell = self._start_cell(fld, spec, sx, sy)
+        if start_cell is None:  # _compute guarantees reachability; defensive
+            raise PlanningError(f"no path from ({sx:.2f}, {sy:.2f}) to {goal_desc}")
+        return self._extract(fld, spec, (sx, sy), start_cell, goal_pts, goal_mask)
+
+    def _compute(
+        self,
+        spec: GridSpec,
+        navigable: BoolArray,
+        explored: BoolArray,
+        obstacle: BoolArray,
+        start: XY,
+        goal_pts: list[XY],
+        goal_mask: BoolArray | None,
+        tolerance: float,
+        goal_desc: str,
+    ) -> _Field:
+        """The cost field, widening the window once when the wave was cut off by its edge."""
+        t0 = time.perf_counter()
+        res = spec.resolution
+        sx, sy = start
+        srow, scol = spec.cell_of(sx, sy)
+        # window: explored box ∪ start ∪ goal region, plus margin, clipped to the grid
+        rs, cs = [srow], [scol]
+        rows_any = np.flatnonzero(explored.any(axis=1))
+        if rows_any.size:
+            cols_any = np.flatnonzero(explored.any(axis=0))
+            rs += [int(rows_any[0]), int(rows_any[-1])]
+            cs += [int(cols_any[0]), int(cols_any[-1])]
+        if goal_mask is not None:
+            gr = np.flatnonzero(goal_mask.any(axis=1))
+            gc = np.flatnonzero(goal_mask.any(axis=0))
+            rs += [int(gr[0]), int(gr[-1])]
+            cs += [int(gc[0]), int(gc[-1])]
+        reach = math.ceil(max(tolerance, 0.0) / res) + 1
+        for gx, gy in goal_pts:
+            gr_, gc_ = spec.cell_of(gx, gy)
+            rs += [gr_ - reach, gr_ + reach]
+            cs += [gc_ - reach, gc_ + reach]
+        base = max(self.window_margin_m, self.goal_snap_m + res)
+        why = ""
+        for margin in (base, 3.0 * base):
+            m = math.ceil(margin / res)
+            r0, r1 = max(min(rs) - m, 0), min(max(rs) + m + 1, spec.rows)
+            c0, c1 = max(min(cs) - m, 0), min(max(cs) + m + 1, spec.cols)
+            if r0 >= r1 or c0 >= c1:
+                raise PlanningError(f"{goal_desc} lies off the map (extent {spec.extent})")
+            fld, why, cut_off = self._wave(
+                spec,
+                navigable,
+                explored,
+                obstacle,
+                start,
+                goal_pts,
+                goal_mask,
+                tolerance,
+                goal_desc,
+                (r0, r1, c0, c1),
+            )
+            if fld is not None:
+                log.debug(
+                    "cost field %dx%d (band %.1f) in %.1f ms",
+                    r1 - r0,
+                    c1 - c0,
+                    fld.narrow,
+                    (time.perf_counter() - t0) * 1e3,
+                )
+                return fld
+            if not cut_off:
+                break
+            log.debug("wave cut off by the planning window; widening it")
+        raise PlanningError(f"no path from ({sx:.2f}, {sy:.2f}) to {goal_desc}: {why}")
+
+    def _wave(
+        self,
+        spec: GridSpec,
+        navigable: BoolArray,
+        explored: BoolArray,
+        obstacle: BoolArray,
+        start: XY,
+        goal_pts: list[XY],
+        goal_mask: BoolArray | None,
+        tolerance: float,
+        goal_desc: str,
+        bounds: tuple[int, int, int, int],
+    ) -> tuple[_Field | None, str, bool]:
+        """One cost field on one window: ``(field, "", _)`` or ``(None, why, cut_off)``.
+
+        ``cut_off`` says the wave reached a window edge that is not the grid's edge, so a
+        wider window might connect the start.
+        """
+        res = spec.resolution
+        sx, sy = start
+        srow, scol = spec.cell_of(sx, sy)
+        r0, r1, c0, c1 = bounds
+        win = (slice(r0, r1), slice(c0, c1))
+        nav = navigable[win]
+        exp = explored[win]
+        obs = obstacle[win]
+
+        # speed / slowness
+        known = exp & nav & ~obs
+        near = cv2.dilate(obs.view(np.uint8), self._kernel(res)) > 0
+        unknown = ~exp & ~obs & ~near
+        traversable = known | unknown
+        slowness = np.full(nav.shape, np.inf)
+        slowness[known] = 1.0
+        slowness[unknown] = self.config.unknown_cost
+
+        # goal region and seeds (labels: 1 + goal index, for plan_to_any)
+        region, labels = self._goal_region(
+            spec, (r0, c0), nav.shape, goal_pts, goal_mask, tolerance
+        )
+        if not region.any():
+            raise PlanningError(f"{goal_desc} lies off the map (extent {spec.extent})")
+        seeds = region & traversable
+        in_region = bool(seeds.any())
+        if not in_region:
+            seeds, labels = self._snap_goal(region, labels, traversable, res)
+            if not seeds.any():
+                raise PlanningError(
+                    f"no path from ({sx:.2f}, {sy:.2f}) to {goal_desc}: the goal region and "
+                    f"everything within {self.goal_snap_m:.2f} m of it is an obstacle, its "
+                    f"{self.agent_radius:.2f} m margin or explored non-navigable space"
+                )
+            log.debug("goal region untraversable; snapped to %d cells", int(seeds.sum()))
+
+        # the wave, first in a narrow band sized from the start-goal distance
+        seed_r, seed_c = np.nonzero(seeds)
+        wx, wy = spec.cell_to_world(seed_r + r0, seed_c + c0)
+        dist = np.hypot(wx - sx, wy - sy)
+        k = int(np.argmin(dist))
+        d_min = float(dist[k])
+        # band: narrow_factor x the straight line's cost to the nearest seed (+1 m); blocked
+        # samples count as unknown.  A wave that misses the start is redone on the window.
+        n_s = max(math.ceil(d_min / res), 1) + 1
+        lr = np.linspace(srow - r0, seed_r[k], n_s).round().astype(np.int64)
+        lc = np.linspace(scol - c0, seed_c[k], n_s).round().astype(np.int64)
+        inside = (lr >= 0) & (lr < nav.shape[0]) & (lc >= 0) & (lc < nav.shape[1])
+        line = slowness[lr[inside], lc[inside]] if inside.any() else np.ones(1)
+        line_slow = float(np.where(np.isfinite(line), line, self.config.unknown_cost).mean())
+        narrow = self.narrow_factor * line_slow * d_min + 1.0
+        phi = np.where(seeds, -1.0, 1.0)
+        speed = np.where(traversable, 1.0 / slowness, 1.0)
+        fld: _Field | None = None
+        for band in (narrow, 0.0):
+            cost = self._fmm(phi, speed, ~traversable, res, band)
+            cost[seeds] = 0.0
+            fld = _Field(r0, c0, cost, slowness, seeds, labels, in_region, band)
+            if self._start_cell(fld, spec, sx, sy) is not None:
+                break
+            if not np.isinf(cost[traversable]).any():
+                break  # the band already covered everything reachable
+        assert fld is not None
+        if self._start_cell(fld, spec, sx, sy) is not None:
+            return fld, "", False
+        rr, cc = srow - r0, scol - c0
+        n = math.ceil(self.start_snap_m / res)
+        if not traversable[max(rr - n, 0) : rr + n + 1, max(cc - n, 0) : cc + n + 1].any():
+            why = (
+                f"the start is inside an obstacle or its margin and no traversable cell "
+                f"lies within {self.start_snap_m:.2f} m"
+            )
+            return None, why, False
+        why = (
+            "the start is not connected to the goal through traversable cells "
+            f"(known navigable or unexplored) inside the planning window "
+            f"x∈[{spec.origin_x + c0 * res:.2f}, {spec.origin_x + c1 * res:.2f}], "
+            f"y∈[{spec.origin_y + r0 * res:.2f}, {spec.origin_y + r1 * res:.2f}]"
+        )
+        reached = np.isfinite(fld.cost)
+        cut_off = bool(
+            (r0 > 0 and reached[0].any())
+            or (r1 < spec.rows and reached[-1].any())
+            or (c0 > 0 and reached[:, 0].any())
+            or (c1 < spec.cols and reached[:, -1].any())
+        )
+        return None, why, cut_off
+
+    def _fmm(
+        self, phi: F64Array, speed: F64Array, mask: BoolArray, res: float, narrow: float
+    ) -> F64Array:
+        """Travel cost from the zero contour of ``phi``; inf where unreached or masked."""
+        self.fmm_runs += 1
+        out = np.full(phi.shape, np.inf)
+        try:
+            t = skfmm.travel_time(
+                np.ma.MaskedArray(phi, mask), speed, dx=res, order=self.fmm_order, narrow=narrow
+            )
+        except ValueError as exc:  # e.g. no zero contour left unmasked
+            log.debug("fast marching failed: %s", exc)
+            return out
+        data = np.ma.getdata(t)
+        ok = ~np.ma.getmaskarray(t) & ~mask
+        out[ok] = data[ok]
+        return out
+
+    def _kernel(self, res: float) -> npt.NDArray[np.uint8]:
+        """Disc of cells whose centres lie within ``agent_radius`` of the centre cell."""
+        k = self._kernels.get(res)
+        if k is None:
+            n = math.floor(self.agent_radius / res + 1e-9)
+            yy, xx = np.mgrid[-n : n + 1, -n : n + 1]
+            k = (np.hypot(yy, xx) * res <= self.agent_radius + 1e-9).astype(np.uint8)
+            self._kernels[res] = k
+        return k
+
+    def _goal_region(
+        self,
+        spec: GridSpec,
+        origin: tuple[int, int],
+        shape: tuple[int, int],
+        goal_pts: list[XY],
+        goal_mask: BoolArray | None,
+        tolerance: float,
+    ) -> tuple[BoolArray, npt.NDArray[np.int32]]:
+        r0, c0 = origin
+        rows, cols = shape
+        region = np.zeros(shape, dtype=bool)
+        labels = np.zeros(shape, dtype=np.int32)
+        if goal_mask is not None:
+            region[:] = goal_mask[r0 : r0 + rows, c0 : c0 + cols]
+            labels[region] = 1
+            return region, labels
+        res = spec.resolution
+        reach = math.ceil(max(tolerance, 0.0) / res) + 1
+        best = np.full(shape, np.inf)
+        for i, (gx, gy) in enumerate(goal_pts):
+            gr, gc = spec.cell_of(gx, gy)
+            gr -= r0
+            gc -= c0
+            ra, rb = max(gr - reach, 0), min(gr + reach + 1, rows)
+            ca, cb = max(gc - reach, 0), min(gc + reach + 1, cols)
+            if ra >= rb or ca >= cb:
+                continue
+            rr, cc = np.mgrid[ra:rb, ca:cb]
+            wx, wy = spec.cell_to_world(rr + r0, cc + c0)
+            d = np.hypot(wx - gx, wy - gy)
+            inside = d <= tolerance
+            own = (rr == gr) & (cc == gc)
+            d = np.where(own, 0.0, d)
+            sel = (inside | own) & (d < best[ra:rb, ca:cb])
+            best[ra:rb, ca:cb][sel] = d[sel]
+            labels[ra:rb, ca:cb][sel] = i + 1
+            region[ra:rb, ca:cb] |= sel
+        return region, labels
+
+    def _snap_goal(
+        self,
+        region: BoolArray,
+        labels: npt.NDArray[np.int32],
+        traversable: BoolArray,
+        res: float,
+    ) -> tuple[BoolArray, npt.NDArray[np.int32]]:
+        """The traversable cells nearest an untraversable goal region (within goal_snap_m)."""
+        rr, cc = np.nonzero(region)
+        pad = math.ceil(self.goal_snap_m / res) + 1
+        ra, rb = max(int(rr.min()) - pad, 0), min(int(rr.max()) + pad + 1, region.shape[0])
+        ca, cb = max(int(cc.min()) - pad, 0), min(int(cc.max()) + pad + 1, region.shape[1])
+        sub = region[ra:rb, ca:cb]
+        dist, (ir, ic) = ndimage.distance_transform_edt(~sub, return_indices=True)
+        dist = dist * res
+        trav = traversable[ra:rb, ca:cb]
+        ok = trav & (dist <= self.goal_snap_m)
+        seeds = np.zeros_like(region)
+        new_labels = np.zeros_like(labels)
+        if ok.any():
+            dmin = float(dist[ok].min())
+            pick = ok & (dist <= dmin + res)
+            seeds[ra:rb, ca:cb] = pick
+            lab_sub = labels[ra:rb, ca:cb][ir, ic]
+            new_labels[ra:rb, ca:cb] = np.where(pick, lab_sub, 0)
+        return seeds, new_labels
+
+    def _start_cell(self, fld: _Field, spec: GridSpec, sx: float, sy: float) -> int | None:
+        """Flat window index of the cell the descent starts from, or None if unreachable."""
+        rows, cols = fld.cost.shape
+        r, c = spec.cell_of(sx, sy)
+        r -= fld.r0
+        c -= fld.c0
+        if 0 <= r < rows and 0 <= c < cols and np.isfinite(fld.cost[r, c]):
+            return int(r * cols + c)
+        res = spec.resolution
+        n = math.ceil(self.start_snap_m / res)
+        ra, rb = max(r - n, 0), min(r + n + 1, rows)
+        ca, cb = max(c - n, 0), min(c + n + 1, cols)
+        if ra >= rb or ca >= cb:
+            return None
+        sub = fld.cost[ra:rb, ca:cb]
+        fin = np.isfinite(sub)
+        if not fin.any():
+            return None
+        rr, cc = np.mgrid[ra:rb, ca:cb]
+        wx, wy = spec.cell_to_world(rr + fld.r0, cc + fld.c0)
+        d = np.hypot(wx - sx, wy - sy)
+        d[~fin | (d > self.start_snap_m)] = np.inf
+        k = int(np.argmin(d))
+        if not np.isfinite(d.flat[k]):
+            return None
+        return int(rr.flat[k] * cols + cc.flat[k])
+
+    # -- path extraction -----------------------------------------------------------------
+    def _descend(self, fld: _Field, start: int) -> list[int]:
+        """8-neighbour steepest descent on the cost field down to a seed cell."""
+        cost = fld.cost
+        rows, cols = cost.shape
+        seeds = fld.seeds
+        memo = fld.next_cell
+        path = [start]
+        cur = start
+        limit = rows * cols
+        while len(path) <= limit:
+            nxt = memo.get(cur)
+            if nxt is None:
+                r, c = divmod(cur, cols)
+                if seeds[r, c]:
+                    break
+                here = cost[r, c]
+                best_slope = 0.0
+                nxt = -1
+                for dr, dc, d in _NBRS:
+                    rn, cn = r + dr, c + dc
+                    if 0 <= rn < rows and 0 <= cn < cols:
+                        if dr and dc and not (cost[rn, c] < math.inf and cost[r, cn] < math.inf):
+                            continue  # no corner cutting past masked cells
+                        slope = (here - cost[rn, cn]) / d
+                        if slope > best_slope:
+                            best_slope = slope
+                            nxt = rn * cols + cn
+                memo[cur] = nxt
+            if nxt < 0:
+                break
+            path.append(nxt)
+            cur = nxt
+        return path
+
+    def _extract(
+        self,
+        fld: _Field,
+        spec: GridSpec,
+        start: XY,
+        start_cell: int,
+        goal_pts: list[XY],
+        goal_mask: BoolArray | None,
+    ) -> Path:
+        _rows, cols = fld.cost.shape
+        cells = self._descend(fld, start_cell)
+        flat = np.asarray(cells, dtype=np.int64)
+        rr, cc = flat // cols, flat % cols
+        xs, ys = spec.cell_to_world(rr + fld.r0, cc + fld.c0)
+        pts = np.stack([xs, ys], axis=1)
+        sx, sy = start
+        sr, sc = spec.cell_of(sx, sy)
+        snapped = (sr - fld.r0, sc - fld.c0) != (int(rr[0]), int(cc[0]))
+        end_r, end_c = int(rr[-1]), int(cc[-1])
+        goal_index = max(int(fld.seed_labels[end_r, end_c]) - 1, 0)
+        reached = fld.in_goal_region and bool(fld.seeds[end_r, end_c])
+        # exact end point: the goal itself when the path ends in the goal point's own cell
+        if goal_mask is None and reached and goal_pts:
+            gx, gy = goal_pts[goal_index]
+            gr, gc = spec.cell_of(gx, gy)
+            if (gr - fld.r0, gc - fld.c0) == (end_r, end_c):
+                pts[-1] = (gx, gy)
+        if not snapped:
+            pts[0] = (sx, sy)
+        slow = fld.slowness[rr, cc]
+        seg = np.hypot(np.diff(pts[:, 0]), np.diff(pts[:, 1]))
+        cum = np.concatenate([[0.0], np.cumsum(seg * 0.5 * (slow[:-1] + slow[1:]))])
+        keep = self._shortcut(fld, spec, pts, cum)
+        waypoints: list[XY] = [(sx, sy)] if snapped else []
+        waypoints += [(float(pts[i, 0]), float(pts[i, 1])) for i in keep]
+        if len(waypoints) == 1:
+            waypoints.append(waypoints[0])
+        arr = np.asarray(waypoints)
+        length = float(np.hypot(np.diff(arr[:, 0]), np.diff(arr[:, 1])).sum())
+        snap_cost = math.hypot(pts[0, 0] - sx, pts[0, 1] - sy) if snapped else 0.0
+        total = float(fld.cost[rr[0], cc[0]]) + snap_cost
+        return Path(
+            waypoints=waypoints,
+            length_m=length,
+            reached_goal_region=reached,
+            cost=total,
+            goal_index=goal_index,
+        )
+
+    def _shortcut(self, fld: _Field, spec: GridSpec, pts: F64Array, cum: F64Array) -> list[int]:
+        """Greedy line-of-sight simplification that never raises the path's cost.
+
+        From each kept point, the farthest later point (found by binary search) whose straight
+        segment crosses only traversable cells at no more cost than the descended polyline.
+        """
+        n = len(pts)
+        keep = [0]
+        i = 0
+        while i < n - 1:
+            if self._visible(fld, spec, pts, cum, i, n - 1):
+                keep.append(n - 1)
+                break
+            lo, hi = i + 1, n - 1  # lo visible, hi not
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                if self._visible(fld, spec, pts, cum, i, mid):
+                    lo = mid
+                else:
+                    hi = mid
+            keep.append(lo)
+            i = lo
+        return keep
+
+    def _visible(
+        self, fld: _Field, spec: GridSpec, pts: F64Array, cum: F64Array, i: int, j: int
+    ) -> bool:
+        if j == i + 1:
+            return True
+        (x0, y0), (x1, y1) = pts[i], pts[j]
+        length = math.hypot(x1 - x0, y1 - y0)
+        res = spec.resolution
+        k = max(math.ceil(length / (0.5 * res)), 1) + 1
+        t = np.linspace(0.0, 1.0, k)
+        xs = x0 + t * (x1 - x0)
+        ys = y0 + t * (y1 - y0)
+        cols = np.floor((xs - spec.origin_x) / res).astype(np.int64) - fld.c0
+        rows = np.floor((ys - spec.origin_y) / res).astype(np.int64) - fld.r0
+        h, w = fld.slowness.shape
+        if rows.min() < 0 or cols.min() < 0 or rows.max() >= h or cols.max() >= w:
+            return False
+        slow = fld.slowness[rows, cols]
+        if not np.isfinite(slow).all():
+            return False
+        # samples are < 1 cell apart, so a diagonal jump between consecutive sample cells
+        # crosses one of the two cells beside the corner: require both (conservative cover)
+        diag = (rows[1:] != rows[:-1]) & (cols[1:] != cols[:-1])
+        if diag.any():
+            side_a = fld.slowness[rows[1:][diag], cols[:-1][diag]]
+            side_b = fld.slowness[rows[:-1][diag], cols[1:][diag]]
+            if not (np.isfinite(side_a).all() and np.isfinite(side_b).all()):
+                return False
+        seg_cost = length * float(slow.mean())
+        return bool(seg_cost <= float(cum[j] - cum[i]) * (1.0 + 1e-3) + 1e-9)
+
+    # -- helpers -------------------------------------------------------------------------
+    @staticmethod
+    def _check_layers(
+        spec: GridSpec, navigable: BoolArray, explored: BoolArray, obstacle: BoolArray
+    ) -> None:
+        for name, arr in (("navigable", navigable), ("explored", explored), ("obstacle", obstacle)):
+            if not isinstance(arr, np.ndarray):
+                raise InputError(f"expected a numpy array, got {type(arr).__name__}", field=name)
+            if arr.shape != spec.shape:
+                raise InputError(
+                    f"shape {arr.shape} differs from the grid's {spec.shape}", field=name
+                )
+            if arr.dtype != np.bool_:
+                raise InputError(f"expected dtype bool, got {arr.dtype}", field=name)
+
+    @staticmethod
+    def _describe_goal(goal_pts: list[XY], goal_mask: BoolArray | None, tolerance: float) -> str:
+        if goal_mask is not None:
+            return f"goal mask of {int(goal_mask.sum())} cells"
+        tol = f" (tolerance {tolerance:.2f} m)" if tolerance > 0 else ""
+        if len(goal_pts) == 1:
+            return f"goal ({goal_pts[0][0]:.2f}, {goal_pts[0][1]:.2f}){tol}"
+        shown = ", ".join(f"({x:.2f}, {y:.2f})" for x, y in goal_pts[:4])
+        more = f" and {len(goal_pts) - 4} more" if len(goal_pts) > 4 else ""
+        return f"any of {len(goal_pts)} goals [{shown}{more}]{tol}"
