@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sapnav_bt.core.types import Observation, Pose
+from sapnav_bt.core.types import AttributeSpec, Observation, Pose
 from sapnav_bt.perception.sim import (
     EvidenceCache,
     SimDetector,
@@ -61,8 +61,10 @@ def main() -> None:
     bed = sc._mask_detection(obs, world.iid("bed0"))  # type: ignore[attr-defined]
     pano = [world.observe(Pose(x=2.5, y=2.5, yaw=j * math.pi / 6)) for j in range(12)]
     cache = EvidenceCache()
-    det, rc, rm = SimDetector(cache=cache), SimRoomClassifier(cache=cache), SimRegionMatcher(
-        cache=cache
+    det, rc, rm = (
+        SimDetector(cache=cache),
+        SimRoomClassifier(cache=cache),
+        SimRegionMatcher(cache=cache),
     )
     suf, ver = SimSufficiencyScorer(cache=cache), SimTargetVerifier(cache=cache)
     enc, its = SimSceneEncoder(cache=cache), SimImageTextScorer(cache=cache)
@@ -79,8 +81,13 @@ def main() -> None:
         "match_region": lambda o: rm.match_region([o], "a white bed"),
         "sufficiency": lambda o: suf.score_view(o, bed),
         "verify (+2 attributes)": lambda o: ver.verify(
-            o, bed, "bed", [sc.AttributeSpec(kind="colour", value="white"),  # type: ignore[attr-defined]
-                            sc.AttributeSpec(kind="relation", value="nightstand")]  # type: ignore[attr-defined]
+            o,
+            bed,
+            "bed",
+            [
+                AttributeSpec(kind="colour", value="white"),
+                AttributeSpec(kind="relation", value="nightstand"),
+            ],
         ),
         "scene_encoder": enc.encode,
         "image_text": lambda o: its.score(o, "the lamp in the bedroom"),
@@ -90,16 +97,23 @@ def main() -> None:
         cold = _time(lambda k, q=q: q(fresh(k)))  # type: ignore[misc]
         warm_obs = world.observe(pose, step=1)
         cache.get(warm_obs)
-        warm = _time(lambda k, q=q: q(warm_obs))  # type: ignore[misc]
+        warm = _time(lambda k, q=q, w=warm_obs: q(w))  # type: ignore[misc]
         rows.append((name, cold, warm))
     cache.clear()
-    pano_cold = _time(lambda k: (cache.clear(), rc.classify_room(pano)), 50)
+
+    def pano_call(k: int) -> object:
+        cache.clear()
+        return rc.classify_room(pano)
+
+    pano_cold = _time(pano_call, 50)
     print("| query (640×480) | cold median ms | cold p90 ms | warm median ms | warm p90 ms |")
     print("|---|---:|---:|---:|---:|")
     for name, (cm, cp), (wm, wp) in rows:
         print(f"| {name} | {cm:.2f} | {cp:.2f} | {wm:.2f} | {wp:.2f} |")
-    print(f"| classify_room (12-view panorama, all cold) | {pano_cold[0]:.2f} | "
-          f"{pano_cold[1]:.2f} | – | – |")
+    print(
+        f"| classify_room (12-view panorama, all cold) | {pano_cold[0]:.2f} | "
+        f"{pano_cold[1]:.2f} | – | – |"
+    )
 
 
 if __name__ == "__main__":

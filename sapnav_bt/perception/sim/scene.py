@@ -1,0 +1,126 @@
+"""Simulated scene encoder (Places365-style per-patch logits) and image–text scorer.
+
+:class:`SimSceneEncoder`: each patch's room-type logits come from the room-indicative objects'
+pixels in that patch and, weakly, the true area type of the floor in that patch, plus
+Gaussian noise — deliberately weak on its own (a single patch is often wrong); S3 sums many.
+
+:class:`SimImageTextScorer`: the value map's "is the target ahead?" score.  High when the
+target itself is visible (scaled by its evidence); otherwise a capped context score from the
+co-occurrence of the target with what is visible (``room_evidence.yaml`` rows say where a
+category occurs) and whether the floor in view has the text's room type.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from ...core.types import Observation
+from ...core.vocabulary import load_vocabulary
+from ..answers import SceneLogits
+from .config import SimPerceptionConfig, falloff, rise
+from .evidence import EvidenceCache, answer_rng, load_room_evidence
+from .vlm import find_category, find_room_type
+
+F64 = npt.NDArray[np.float64]
+
+
+class SimSceneEncoder:
+    """Per-patch room-type logits over the vocabulary's room types."""
+
+    def __init__(
+        self, config: SimPerceptionConfig | None = None, cache: EvidenceCache | None = None
+    ) -> None:
+        self.config = config or SimPerceptionConfig()
+        self.cache = cache or EvidenceCache(self.config.evidence)
+
+    def clean_logits(self, observation: Observation) -> F64:
+        """Noise-free logits, shape ``(rows, cols, n_types)``."""
+        p = self.config.scene_encoder
+        ev = self.cache.get(observation)
+        world = ev.world
+        H, W = ev.shape
+        R, C = p.grid_rows, p.grid_cols
+        n_t = world.n_types
+        # objects: pixels of each instance per patch, times indicativeness
+        pr = (np.arange(H) * R // H).astype(np.int64)
+        pc = (np.arange(W) * C // W).astype(np.int64)
+        patch = (pr[:, None] * C + pc[None, :]).ravel()
+        inst = ev.instance.ravel().astype(np.int64)
+        n_ids = max(world.n_ids, int(inst.max()) + 1)
+        table = np.bincount(patch * n_ids + inst, minlength=R * C * n_ids).reshape(R * C, n_ids)
+        ind = np.zeros((n_ids, n_t), dtype=np.float64)
+        ind[: world.n_ids] = world.indicative
+        patch_px = (H / R) * (W / C)
+        obj = (table @ ind) / patch_px
+        # floor: back-projected samples' area types per patch
+        floor = np.zeros((R * C, n_t), dtype=np.float64)
+        ok = ev.floor_type >= 0
+        if ok.any():
+            fp = (ev.floor_v[ok] * R // H) * C + (ev.floor_u[ok] * C // W)
+            cnt = np.bincount(fp * n_t + ev.floor_type[ok], minlength=R * C * n_t)
+            stride = self.config.evidence.floor_stride
+            floor = cnt.reshape(R * C, n_t) * (stride * stride) / patch_px
+        logits = p.alpha_obj * obj + p.alpha_floor * floor
+        return np.asarray(logits.reshape(R, C, n_t), dtype=np.float64)
+
+    def encode(self, observation: Observation) -> SceneLogits:
+        """Logits with seeded Gaussian noise."""
+        clean = self.clean_logits(observation)
+        rng = answer_rng(observation, "scene_encoder")
+        noisy = clean + self.config.scene_encoder.sigma * rng.normal(size=clean.shape)
+        return SceneLogits(room_types=load_vocabulary().room_types, logits=noisy.astype(np.float32))
+
+
+class SimImageTextScorer:
+    """Image–text score in [0, 1] from target evidence or scene context."""
+
+    def __init__(
+        self, config: SimPerceptionConfig | None = None, cache: EvidenceCache | None = None
+    ) -> None:
+        self.config = config or SimPerceptionConfig()
+        self.cache = cache or EvidenceCache(self.config.evidence)
+
+    def clean_score(self, observation: Observation, text: str) -> float:
+        """The noise-free score."""
+        p = self.config.image_text
+        ev = self.cache.get(observation)
+        world = ev.world
+        hit = find_category(text)
+        room = find_room_type(text)
+        types = load_vocabulary().room_types
+        min_px = p.min_pixel_fraction * ev.image_pixels
+        ok = ev.pixels >= min_px
+        target_e = 0.0
+        if hit is not None:
+            for i in np.flatnonzero(ok).tolist():
+                if ev.category(i) == hit[0]:
+                    e = falloff(float(ev.distance[i]), p.dist_mid, p.dist_scale) * rise(
+                        float(ev.visible_fraction[i]), p.vis_mid, p.vis_scale
+                    )
+                    target_e = max(target_e, e)
+        s_target = p.target_base + p.target_gain * target_e if target_e > 0 else 0.0
+        # context: what the visible objects say about the room, weighted by where the target
+        # occurs, plus whether the floor in view has the text's room type
+        cooc = 0.0
+        if hit is not None:
+            occ = load_room_evidence().occurrence[world.categories.index(hit[0])]
+            vis_ids = ev.iids[ok]
+            if vis_ids.size:
+                ctx = ev.visible_fraction[ok] @ world.indicative[vis_ids]
+                total = float(ctx.sum())
+                if total > 0:
+                    cooc = float(occ @ (ctx / total)) * min(1.0, total / 2.0)
+        floor_match = 0.0
+        if room is not None:
+            typed = ev.floor_type[ev.floor_type >= 0]
+            if typed.size:
+                floor_match = float(np.mean(typed == types.index(room)))
+        s_ctx = min(p.context_cap, p.cooc_gain * cooc + p.room_gain * floor_match)
+        return float(max(p.base, s_target, s_ctx))
+
+    def score(self, observation: Observation, text: str) -> float:
+        """The score plus small seeded noise, clipped to [0, 1]."""
+        s = self.clean_score(observation, text)
+        rng = answer_rng(observation, f"image_text|{text}")
+        return float(np.clip(s + self.config.image_text.sigma * rng.normal(), 0.0, 1.0))

@@ -1,0 +1,456 @@
+"""Simulated VLM queries: room classification, region matching, sufficiency, verification.
+
+Each answers from the ground-truth evidence of the views it is shown (``evidence.py``) with a
+seeded noise model whose accuracy follows that evidence (``docs/perception-sim.md``):
+
+* :class:`SimRoomClassifier` — a posterior over room types from the room-indicative objects in
+  view (weighted by ``room_evidence.yaml`` and by their visible fraction) and from how much of
+  each functional area's floor is seen.  A narrow corner view therefore gives a flat posterior
+  (weak, often wrong answers) and a panorama a sharp one — no flag or view count involved.
+* :class:`SimRegionMatcher` — yes when a matching object is visible (recall falling with its
+  evidence), false yes growing with poor views of partially matching / confusable objects.
+* :class:`SimSufficiencyScorer` — visibility and perspective 1–5 from the candidate's
+  visible fraction, pixel size, viewing angle and distance, then ±1 noise.
+* :class:`SimTargetVerifier` — right answers with ``p_min + (p_max - p_min) · q`` for the
+  view's true (noise-free) quality ``q``; confusable categories accepted more at poor views;
+  attributes by difficulty; relations need their reference object in view.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from functools import cache
+
+import numpy as np
+import numpy.typing as npt
+
+from ...core.errors import PerceptionError, UnknownCategoryError
+from ...core.types import AttributeSpec, Observation
+from ...core.vocabulary import load_vocabulary
+from ..answers import (
+    AttributeVerdict,
+    Detection,
+    RegionMatch,
+    RoomClassification,
+    RoomTypeScore,
+    Sufficiency,
+    Verification,
+)
+from .config import SimPerceptionConfig, SufficiencyParams, falloff, lerp, rise
+from .evidence import EvidenceCache, ViewEvidence, answer_rng, require_privileged
+
+F64 = npt.NDArray[np.float64]
+
+
+# -- phrases --------------------------------------------------------------------------------
+
+
+def _words(text: str) -> list[str]:
+    cleaned = "".join(ch if ch.isalnum() else " " for ch in text.lower())
+    return cleaned.split()
+
+
+@cache
+def _category_phrases() -> dict[tuple[str, ...], str]:
+    voc = load_vocabulary()
+    table: dict[tuple[str, ...], str] = {}
+    for cat, syns in voc.category_synonyms.items():
+        for name in (cat, *syns):
+            table[tuple(_words(name))] = cat
+    return table
+
+
+@cache
+def _room_phrases() -> dict[tuple[str, ...], str]:
+    voc = load_vocabulary()
+    table: dict[tuple[str, ...], str] = {}
+    for room, syns in voc.room_synonyms.items():
+        for name in (room, *syns):
+            table[tuple(_words(name))] = room
+    return table
+
+
+def _longest_match(
+    words: list[str], table: dict[tuple[str, ...], str]
+) -> tuple[str, int, int] | None:
+    """The longest phrase of ``table`` in ``words`` (plural last words allowed)."""
+    for n in range(min(4, len(words)), 0, -1):
+        for i in range(len(words) - n + 1):
+            gram = words[i : i + n]
+            cands = [tuple(gram)]
+            last = gram[-1]
+            for cut in ("es", "s"):
+                if last.endswith(cut) and len(last) > len(cut) + 1:
+                    cands.append((*gram[:-1], last[: -len(cut)]))
+            for c in cands:
+                if c in table:
+                    return (table[c], i, i + n)
+    return None
+
+
+def find_category(text: str) -> tuple[str, int, int] | None:
+    """The category named in ``text`` (longest match, synonyms allowed) and its word span."""
+    return _longest_match(_words(text), _category_phrases())
+
+
+def find_room_type(text: str) -> str | None:
+    """The room type named in ``text``, if any."""
+    words = _words(text)
+    cat = find_category(text)
+    if cat is not None:  # "kitchen island" names a category, not the kitchen
+        words = [*words[: cat[1]], "_", *words[cat[2] :]]
+    hit = _longest_match(words, _room_phrases())
+    return hit[0] if hit else None
+
+
+def parse_description(text: str) -> tuple[str, dict[str, str]]:
+    """A region description ("a red armchair") → category and attributes by kind.
+
+    Raises ``UnknownCategoryError`` when no vocabulary category is named.
+    """
+    voc = load_vocabulary()
+    hit = find_category(text)
+    if hit is None:
+        raise UnknownCategoryError(
+            f"region description {text!r} names no known category", field="description"
+        )
+    cat, i0, i1 = hit
+    words = _words(text)
+    attrs: dict[str, str] = {}
+    for w in words[:i0] + words[i1:]:
+        if w in voc.colours:
+            attrs["colour"] = w
+        elif w in voc.materials:
+            attrs["material"] = w
+        elif w in voc.sizes:
+            attrs["size"] = w
+        elif w in voc.shapes:
+            attrs["shape"] = w
+    return cat, attrs
+
+
+def _softmax(z: F64) -> F64:
+    e = np.exp(z - z.max())
+    return np.asarray(e / e.sum(), dtype=np.float64)
+
+
+def _views_key(views: Sequence[Observation]) -> str:
+    parts = []
+    for v in views:
+        p = require_privileged(v).true_pose
+        parts.append(f"{v.step}:{p.x:.3f},{p.y:.3f},{p.yaw:.3f}")
+    return ";".join(parts)
+
+
+# -- room classification --------------------------------------------------------------------
+
+
+class SimRoomClassifier:
+    """Room type(s) from views: a posterior built from objects and floor in sight."""
+
+    def __init__(
+        self, config: SimPerceptionConfig | None = None, cache: EvidenceCache | None = None
+    ) -> None:
+        self.config = config or SimPerceptionConfig()
+        self.cache = cache or EvidenceCache(self.config.evidence)
+
+    def logits(self, views: Sequence[Observation]) -> F64:
+        """Noise-free logits over the vocabulary's room types for these views."""
+        p = self.config.room_classifier
+        evs = [self.cache.get(v) for v in views]
+        world = evs[0].world
+        best: dict[int, float] = {}
+        for ev in evs:
+            ok = ev.pixels >= p.min_pixel_fraction * ev.image_pixels
+            for iid, vis in zip(
+                ev.iids[ok].tolist(), ev.visible_fraction[ok].tolist(), strict=True
+            ):
+                best[iid] = max(best.get(iid, 0.0), vis)
+        obj_term = np.zeros(world.n_types, dtype=np.float64)
+        if best:
+            ids = np.fromiter(best.keys(), dtype=np.int64)
+            vis = np.fromiter(best.values(), dtype=np.float64)
+            obj_term = vis @ world.indicative[ids]
+        cells = np.unique(np.concatenate([ev.floor_cells for ev in evs]))
+        floor_term = world.type_fractions(cells)
+        return np.asarray(p.beta * obj_term + p.gamma * floor_term, dtype=np.float64)
+
+    def posterior(self, views: Sequence[Observation], rng: np.random.Generator) -> F64:
+        """The posterior over room types with one draw of model noise."""
+        z = self.logits(views)
+        z = z + self.config.room_classifier.logit_sigma * rng.normal(size=z.shape)
+        return _softmax(z)
+
+    def classify_room(self, views: Sequence[Observation]) -> RoomClassification:
+        """One room type drawn from the posterior, plus the runner-up when it is close."""
+        if not views:
+            raise PerceptionError("classify_room needs at least one view")
+        rng = answer_rng(views[0], "classify_room|" + _views_key(views))
+        post = self.posterior(views, rng)
+        types = load_vocabulary().room_types
+        first = int(rng.choice(post.size, p=post))
+        if rng.random() < self.config.room_classifier.lapse_rate:
+            slip = int(rng.integers(post.size))  # a slip, stated with typical confidence
+            return RoomClassification(
+                room_types=(RoomTypeScore(room_type=types[slip], confidence=float(post.max())),)
+            )
+        answers = [RoomTypeScore(room_type=types[first], confidence=float(post[first]))]
+        rest = post.copy()
+        rest[first] = -1.0
+        second = int(np.argmax(rest))
+        if post[second] >= self.config.room_classifier.second_ratio * post[first]:
+            answers.append(RoomTypeScore(room_type=types[second], confidence=float(post[second])))
+        return RoomClassification(room_types=tuple(answers))
+
+
+# -- region matching ------------------------------------------------------------------------
+
+
+class SimRegionMatcher:
+    """Does a room's snapshot show the region description ("a red armchair")?"""
+
+    def __init__(
+        self, config: SimPerceptionConfig | None = None, cache: EvidenceCache | None = None
+    ) -> None:
+        self.config = config or SimPerceptionConfig()
+        self.cache = cache or EvidenceCache(self.config.evidence)
+
+    def p_yes(self, views: Sequence[Observation], description: str) -> float:
+        """Probability of answering yes for these views (before the draw)."""
+        p = self.config.region_matcher
+        voc = load_vocabulary()
+        cat, attrs = parse_description(description)
+        conf = voc.confusable(cat)
+        best: dict[int, float] = {}
+        for v in views:
+            ev = self.cache.get(v)
+            for i in range(ev.iids.size):
+                if ev.pixels[i] < p.min_pixel_fraction * ev.image_pixels:
+                    continue
+                e = falloff(float(ev.distance[i]), p.dist_mid, p.dist_scale) * rise(
+                    float(ev.visible_fraction[i]), p.vis_mid, p.vis_scale
+                )
+                iid = int(ev.iids[i])
+                best[iid] = max(best.get(iid, 0.0), e)
+        world = self.cache.get(views[0]).world
+        miss = 1.0 - p.fp_base
+        for iid, e in best.items():
+            ocat = world.categories[int(world.cat_index[iid])]
+            obj = world.objects[iid]
+            held = getattr(obj, "attributes", {})
+            match = all(held.get(k) == val for k, val in attrs.items())
+            if ocat == cat and match:
+                q = p.r_max * e
+            elif ocat == cat:
+                q = lerp(p.partial_good, p.partial_poor, 1.0 - e)
+            elif ocat in conf:
+                q = lerp(p.confusable_good, p.confusable_poor, 1.0 - e)
+            else:
+                continue
+            miss *= 1.0 - q
+        return 1.0 - miss
+
+    def match_region(self, views: Sequence[Observation], description: str) -> RegionMatch:
+        """Yes / no with the model's probability as confidence."""
+        if not views:
+            raise PerceptionError("match_region needs at least one view")
+        py = self.p_yes(views, description)
+        rng = answer_rng(views[0], f"match_region|{description}|{_views_key(views)}")
+        yes = bool(rng.random() < py)
+        return RegionMatch(match=yes, confidence=float(py if yes else 1.0 - py))
+
+
+# -- candidates -----------------------------------------------------------------------------
+
+
+def candidate_position(ev: ViewEvidence, candidate: Detection) -> int | None:
+    """Index in ``ev`` of the ground-truth instance under a detection.
+
+    The majority detectable instance under the mask (the box when there is no mask), if it
+    covers at least a quarter of it; ``None`` when the detection lies on nothing detectable.
+    """
+    if candidate.mask is not None and candidate.mask.shape == ev.shape:
+        ids = ev.instance[candidate.mask]
+    else:
+        x0, y0, x1, y1 = candidate.box
+        ids = ev.instance[max(y0, 0) : y1, max(x0, 0) : x1].ravel()
+    if ids.size == 0:
+        return None
+    counts = np.bincount(ids, minlength=ev.world.n_ids)
+    det = np.zeros(counts.size, dtype=bool)
+    det[: ev.world.n_ids] = ev.world.detectable
+    counts = np.where(det, counts, 0)
+    iid = int(np.argmax(counts))
+    if counts[iid] == 0 or counts[iid] < 0.25 * ids.size:
+        return None
+    return ev.position(iid)
+
+
+def view_quality(ev: ViewEvidence, pos: int, params: SufficiencyParams) -> tuple[float, float]:
+    """Noise-free ``(q_visibility, q_perspective)`` in [0, 1] of a visible instance."""
+    px_min = params.px_min_fraction * ev.image_pixels
+    px_good = params.px_good_fraction * ev.image_pixels
+    px = float(ev.pixels[pos])
+    size = 0.0 if px <= px_min else min(1.0, math.log(px / px_min) / math.log(px_good / px_min))
+    q_vis = float(ev.visible_fraction[pos]) * size
+    iid = int(ev.iids[pos])
+    if ev.world.symmetric[iid]:
+        f_angle = 1.0
+    else:
+        f_angle = (0.5 + 0.5 * math.cos(float(ev.angle[pos]))) ** params.angle_power
+    q_persp = f_angle * falloff(float(ev.distance[pos]), params.dist_mid, params.dist_scale)
+    return q_vis, q_persp
+
+
+def _to_score(q: float) -> int:
+    return int(min(5, max(1, 1 + round(4.0 * q))))
+
+
+class SimSufficiencyScorer:
+    """Visibility and perspective (1–5 each) of a candidate in a view."""
+
+    def __init__(
+        self, config: SimPerceptionConfig | None = None, cache: EvidenceCache | None = None
+    ) -> None:
+        self.config = config or SimPerceptionConfig()
+        self.cache = cache or EvidenceCache(self.config.evidence)
+
+    def true_scores(self, observation: Observation, candidate: Detection) -> tuple[int, int]:
+        """The noise-free visibility and perspective scores."""
+        ev = self.cache.get(observation)
+        pos = candidate_position(ev, candidate)
+        if pos is None:
+            return 1, 1
+        qv, qp = view_quality(ev, pos, self.config.sufficiency)
+        return _to_score(qv), _to_score(qp)
+
+    def score_view(self, observation: Observation, candidate: Detection) -> Sufficiency:
+        """The scores with ``±1`` errors drawn with probability ``noise_prob`` each."""
+        vis, persp = self.true_scores(observation, candidate)
+        rng = answer_rng(observation, f"sufficiency|{candidate.label}|{candidate.box}")
+        noisy = []
+        for s in (vis, persp):
+            u, sign = rng.random(2)
+            if u < self.config.sufficiency.noise_prob:
+                s += 1 if sign < 0.5 else -1
+            noisy.append(min(5, max(1, s)))
+        return Sufficiency(visibility=noisy[0], perspective=noisy[1])
+
+
+# -- verification ---------------------------------------------------------------------------
+
+
+class SimTargetVerifier:
+    """Category and attribute verification whose accuracy follows the view's true quality."""
+
+    def __init__(
+        self, config: SimPerceptionConfig | None = None, cache: EvidenceCache | None = None
+    ) -> None:
+        self.config = config or SimPerceptionConfig()
+        self.cache = cache or EvidenceCache(self.config.evidence)
+
+    def true_quality(self, observation: Observation, candidate: Detection) -> float:
+        """``q = (q_vis + q_persp) / 2`` of the candidate (0 when it lies on nothing)."""
+        ev = self.cache.get(observation)
+        pos = candidate_position(ev, candidate)
+        if pos is None:
+            return 0.0
+        qv, qp = view_quality(ev, pos, self.config.sufficiency)
+        return 0.5 * (qv + qp)
+
+    def _p_right(self, kind: str, q: float) -> float:
+        p = self.config.verifier
+        curve = {
+            "colour": p.colour,
+            "size": p.size,
+            "shape": p.shape,
+            "material": p.material,
+            "relation": p.colour,
+        }[kind]
+        return lerp(curve.p_max, curve.p_min, 1.0 - q)
+
+    def verify(
+        self,
+        observation: Observation,
+        candidate: Detection,
+        category: str,
+        attributes: Sequence[AttributeSpec] = (),
+    ) -> Verification:
+        """The category verdict and one verdict per attribute (all seeded)."""
+        voc = load_vocabulary()
+        asked = voc.canonical_category(category)
+        p = self.config.verifier
+        ev = self.cache.get(observation)
+        pos = candidate_position(ev, candidate)
+        attr_key = ";".join(a.model_dump_json() for a in attributes)
+        rng = answer_rng(
+            observation, f"verify|{asked}|{candidate.label}|{candidate.box}|{attr_key}"
+        )
+        u = rng.random(2 + 2 * len(attributes))
+        jitter = rng.normal(0.0, p.confidence_sigma, size=1 + len(attributes))
+        if pos is None:
+            cat_ok = bool(u[0] < p.no_object_accept)
+            verdicts = tuple(
+                AttributeVerdict(
+                    attribute=a, holds=bool(u[2 + 2 * k] < p.relation_unseen_yes), confidence=0.5
+                )
+                for k, a in enumerate(attributes)
+            )
+            return Verification(category_match=cat_ok, confidence=0.5, attributes=verdicts)
+        qv, qp = view_quality(ev, pos, self.config.sufficiency)
+        q = 0.5 * (qv + qp)
+        iid = int(ev.iids[pos])
+        true_cat = ev.category(pos)
+        if true_cat == asked:
+            p_right = lerp(p.p_max, p.p_min, 1.0 - q)
+            cat_ok = bool(u[0] < p_right)
+        else:
+            if asked in voc.confusable(true_cat):
+                p_accept = lerp(p.confusable_accept_good, p.confusable_accept_poor, 1.0 - q)
+            else:
+                p_accept = p.unrelated_accept
+            p_right = 1.0 - p_accept
+            cat_ok = bool(u[0] < p_accept)
+        conf = float(np.clip(p_right + jitter[0], 0.0, 1.0))
+        verdicts_l: list[AttributeVerdict] = []
+        for k, a in enumerate(attributes):
+            holds, conf_a = self._attribute(ev, iid, a, q, float(u[2 + 2 * k]))
+            conf_a = float(np.clip(conf_a + jitter[1 + k], 0.0, 1.0))
+            verdicts_l.append(AttributeVerdict(attribute=a, holds=holds, confidence=conf_a))
+        return Verification(category_match=cat_ok, confidence=conf, attributes=tuple(verdicts_l))
+
+    def attribute_truth(self, ev: ViewEvidence, iid: int, attribute: AttributeSpec) -> bool:
+        """Whether an attribute truly holds for an instance (ground truth)."""
+        obj = ev.world.objects[iid]
+        if attribute.kind == "relation":
+            ref = load_vocabulary().canonical_category(attribute.value)
+            house = ev.world.raster.house
+            x, y = float(ev.world.x[iid]), float(ev.world.y[iid])
+            return any(
+                o.category == ref
+                and getattr(obj, "id", None) != o.id
+                and math.hypot(o.x - x, o.y - y) <= self.config.verifier.near_distance
+                for o in house.objects
+            )
+        held = getattr(obj, "attributes", {})
+        return bool(held.get(attribute.kind) == attribute.value)
+
+    def _attribute(
+        self, ev: ViewEvidence, iid: int, attribute: AttributeSpec, q: float, u: float
+    ) -> tuple[bool, float]:
+        truth = self.attribute_truth(ev, iid, attribute)
+        if attribute.kind == "relation":
+            ref = load_vocabulary().canonical_category(attribute.value)
+            min_px = self.config.detector.min_pixel_fraction * ev.image_pixels
+            seen = any(
+                c == ref and ev.pixels[i] >= min_px and int(ev.iids[i]) != iid
+                for i, c in enumerate(ev.categories())
+            )
+            if not seen:
+                py = self.config.verifier.relation_unseen_yes
+                yes = bool(u < py)
+                return yes, py if yes else 1.0 - py
+        p_right = self._p_right(attribute.kind, q)
+        right = bool(u < p_right)
+        return (truth if right else not truth), p_right
