@@ -1,0 +1,653 @@
+"""EpisodeRecorder: one episode as a rerun recording (.rrd), scrubbable step by step.
+
+The recorder is an ``on_step`` callback for :func:`sapnav_bt.eval.runner.run_episode` (and
+``sapnav run --record FILE.rrd``). At every step, on the ``step`` sequence timeline, it logs
+what the agent saw (camera), what it believes (its *own* maps, never the simulator's ground
+truth), what its behaviour tree did (a graph coloured by status, a text snapshot, the status
+changes) and a few counters. It reads only the agent (``NavAgent``), so it works the same
+for the embedded simulator, Habitat or a robot; it never imports ``sapnav_bt.sim``.
+
+Entity paths (see ``docs/watching.md``):
+
+* ``camera/rgb`` (JPEG), ``camera/depth`` (uint16 millimetres, PNG, downsampled),
+  ``camera/detections`` (boxes labelled ``"label score"``, one stable colour per label);
+* ``map/occupancy`` (unknown / explored / navigable / obstacle as one RGB image),
+  ``map/value``, ``map/height`` (colourised), ``map/spec`` (the grid and crop used) — logged
+  on the first step, whenever the grid grows and every ``map_every`` steps;
+  ``map/frontiers``, ``map/candidates``, ``map/agent``, ``map/trajectory``, ``map/path`` —
+  every step, in the pixel frame of the last logged map image;
+* ``tree/text`` (markdown), ``tree/graph`` (graph nodes + directed edges), ``events`` and
+  ``blackboard`` (text logs), ``stats/model_calls``, ``stats/frontiers``,
+  ``stats/candidates`` (scalars).
+
+Map pixel frame: the map images show a crop (rows ``r0:r1``, columns ``c0:c1``) of the
+agent's grid, flipped so +y is up. A world point ``(x, y)`` is drawn at column
+``u = (x − origin_x) / res − c0`` and row ``v = (origin_y + r1·res − y) / res`` (so cell
+centres land on pixel centres). The grid grows during an episode, which moves its origin;
+every overlay is therefore re-logged in the frame of the most recent map image — the whole
+trajectory included — so nothing old is drawn in a stale frame.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import uuid
+import zlib
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+import rerun as rr
+import rerun.blueprint as rrb
+
+from ..core.errors import InputError
+from ..core.grid import GridSpec
+from ..core.types import Observation
+from ..mapping.frontiers import Frontier
+from ..mapping.world import WorldModel
+from ..trees.agent import NavAgent
+from .tree_display import status_colour, status_map, status_markdown, tree_to_graph
+
+log = logging.getLogger(__name__)
+
+U8 = npt.NDArray[np.uint8]
+F64 = npt.NDArray[np.float64]
+
+#: Blackboard keys whose changes are logged to ``blackboard`` (plus growth of ``events``).
+WATCHED_KEYS = ("candidate", "accepted", "frontier", "stop_reason", "goal")
+
+_PALETTE: tuple[tuple[int, int, int], ...] = (
+    (230, 25, 75),
+    (60, 180, 75),
+    (255, 225, 25),
+    (0, 130, 200),
+    (245, 130, 48),
+    (145, 30, 180),
+    (70, 240, 240),
+    (240, 50, 230),
+    (210, 245, 60),
+    (250, 190, 212),
+    (0, 128, 128),
+    (170, 110, 40),
+    (128, 0, 0),
+    (170, 255, 195),
+    (128, 128, 0),
+    (0, 0, 128),
+)
+_GREY = (128, 128, 128)
+# Occupancy colours: unknown, explored (not navigable), navigable, obstacle.
+_OCC_UNKNOWN = (70, 70, 70)
+_OCC_EXPLORED = (160, 160, 190)
+_OCC_NAVIGABLE = (232, 232, 232)
+_OCC_OBSTACLE = (10, 10, 10)
+_FRONTIER_COLOUR = (255, 140, 0)
+_AGENT_COLOUR = (0, 200, 255)
+_TRAJ_COLOUR = (0, 160, 255)
+_PATH_COLOUR = (60, 220, 60)
+_REPR_MAX = 200
+
+
+def label_colour(label: str) -> tuple[int, int, int]:
+    """A colour per class label, stable across steps, runs and machines (CRC32 of the label)."""
+    return _PALETTE[zlib.crc32(label.encode("utf-8")) % len(_PALETTE)]
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= _REPR_MAX else text[: _REPR_MAX - 1] + "…"
+
+
+def _png(rgb: U8) -> bytes:
+    ok, buf = cv2.imencode(".png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+    if not ok:  # pragma: no cover - cv2 encodes any uint8 image
+        raise RuntimeError("PNG encoding failed")
+    return bytes(buf.tobytes())
+
+
+def _colourise(
+    values: npt.NDArray[Any], known: npt.NDArray[np.bool_], colormap: int
+) -> tuple[U8, tuple[float, float]]:
+    """Known cells through a cv2 colour map (normalised to their own range), others grey."""
+    out = np.empty((*values.shape, 3), dtype=np.uint8)
+    out[:] = _OCC_UNKNOWN
+    if not known.any():
+        return out, (0.0, 0.0)
+    v = values[known].astype(np.float64)
+    lo, hi = float(v.min()), float(v.max())
+    scale = 255.0 / (hi - lo) if hi > lo else 0.0
+    q = np.clip((values.astype(np.float64) - lo) * scale, 0, 255).astype(np.uint8)
+    coloured = cv2.applyColorMap(q, colormap)[:, :, ::-1]
+    out[known] = coloured[known]
+    return out, (lo, hi)
+
+
+class _MapFrame:
+    """The pixel frame of the last logged map image: a grid spec plus a crop window."""
+
+    def __init__(self, spec: GridSpec, r0: int, r1: int, c0: int, c1: int) -> None:
+        self.spec = spec
+        self.r0, self.r1, self.c0, self.c1 = r0, r1, c0, c1
+
+    def to_px(self, xs: npt.ArrayLike, ys: npt.ArrayLike) -> F64:
+        """World points (x, y) → image pixels (u, v), an N×2 array."""
+        s = self.spec
+        x = np.asarray(xs, dtype=np.float64)
+        y = np.asarray(ys, dtype=np.float64)
+        u = (x - s.origin_x) / s.resolution - self.c0
+        v = (s.origin_y + self.r1 * s.resolution - y) / s.resolution
+        return np.stack([u, v], axis=-1).reshape(-1, 2)
+
+    def describe(self) -> str:
+        s = self.spec
+        return (
+            f"grid: res {s.resolution} m, origin ({s.origin_x:.2f}, {s.origin_y:.2f}), "
+            f"{s.rows}×{s.cols} cells; crop rows {self.r0}:{self.r1}, "
+            f"cols {self.c0}:{self.c1}"
+        )
+
+
+class EpisodeRecorder:
+    """Logs a NavAgent's episode, step by step, to its own rerun recording stream.
+
+    Each recorder owns a ``rr.RecordingStream`` (never the global one), so several can
+    coexist in one process (parallel episodes, tests). ``path`` is the ``.rrd`` file to
+    write; ``spawn=True`` also (or instead) streams to a freshly spawned viewer. Maps are
+    logged on the first step, when the grid grows and every ``map_every`` steps (and once
+    more at :meth:`close` when stale), cropped to the explored area, as PNGs; camera images
+    as JPEG (``jpeg_quality``) and depth as lossless PNG at ``1/depth_downsample`` size —
+    that is what keeps a 500-step recording in the tens of megabytes.
+    """
+
+    def __init__(
+        self,
+        path: str | Path | None = None,
+        *,
+        tree_name: str = "",
+        app_id: str = "sapnav-bt",
+        spawn: bool = False,
+        map_every: int = 5,
+        jpeg_quality: int = 75,
+        depth_downsample: int = 2,
+        crop_margin_m: float = 1.0,
+    ) -> None:
+        if path is None and not spawn:
+            raise InputError("give a .rrd path or spawn=True", field="path")
+        if map_every < 1:
+            raise InputError(f"must be >= 1, got {map_every}", field="map_every")
+        if not 1 <= jpeg_quality <= 100:
+            raise InputError(f"must be in [1, 100], got {jpeg_quality}", field="jpeg_quality")
+        if depth_downsample < 1:
+            raise InputError(f"must be >= 1, got {depth_downsample}", field="depth_downsample")
+        self.path = Path(path) if path is not None else None
+        self.tree_name = tree_name
+        self.map_every = map_every
+        self.jpeg_quality = jpeg_quality
+        self.depth_downsample = depth_downsample
+        self.crop_margin_m = crop_margin_m
+        self.rec = rr.RecordingStream(app_id, recording_id=uuid.uuid4())
+        blueprint = default_blueprint()
+        if self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        if spawn and self.path is not None:
+            self.rec.spawn(connect=False)
+            self.rec.set_sinks(rr.GrpcSink(), rr.FileSink(str(self.path)))
+            self.rec.send_blueprint(blueprint)
+        elif spawn:
+            self.rec.spawn(default_blueprint=blueprint)
+        else:
+            self.rec.save(str(self.path), default_blueprint=blueprint)
+        self._closed = False
+        self._static_done = False
+        self.steps_logged = 0
+        self._reset_episode_state()
+
+    # -- state -------------------------------------------------------------------------
+    def _reset_episode_state(self) -> None:
+        self._root: object | None = None
+        self._frame: _MapFrame | None = None
+        self._crop_world: tuple[float, float, float, float] | None = None
+        self._last_map_step: int | None = None
+        self._last_spec: GridSpec | None = None
+        self._last_step = -1
+        self._trajectory: list[tuple[float, float]] = []
+        self._frontiers: list[tuple[int, tuple[float, float]]] = []
+        self._prev_status: dict[str, tuple[str, str, str]] = {}
+        self._prev_bb: dict[str, str] = {}
+        self._prev_events = 0
+        self._last_agent: NavAgent | None = None
+
+    # -- the step callback -------------------------------------------------------------
+    def log_step(self, step: int, obs: Observation, action: object, agent: object) -> None:
+        """Log one step (``on_step(step, obs, action, agent)`` of ``run_episode``)."""
+        if self._closed:
+            raise InputError("log_step() after close()", field="recorder")
+        rec = self.rec
+        if not self._static_done:
+            self._log_static()
+        nav = agent if isinstance(agent, NavAgent) else None
+        root = nav.root if nav is not None else None
+        if step <= self._last_step or (
+            root is not None and root is not self._root and self._root is not None
+        ):
+            log.debug("recorder: new episode at step %d", step)
+            self._reset_episode_state()
+        self._root = root
+        self._last_step = step
+        rec.set_time("step", sequence=step)
+        self._trajectory.append((obs.pose.x, obs.pose.y))
+        self._log_camera(obs, nav)
+        name = str(getattr(action, "name", action))
+        if nav is None or nav.root is None:
+            rec.log("events", rr.TextLog(f"step {step}: {name}", level=rr.TextLogLevel.INFO))
+        else:
+            self._log_tree(step, name, nav)
+            self._log_blackboard(step, nav)
+            if nav.world is not None:
+                self._log_maps(step, obs, nav)
+            self._log_stats(nav)
+            self._last_agent = nav
+        self.steps_logged += 1
+
+    # -- pieces ------------------------------------------------------------------------
+    def _log_static(self) -> None:
+        self._static_done = True
+        title = f"sapnav-bt episode — tree {self.tree_name}" if self.tree_name else "sapnav-bt"
+        self.rec.log("tree/title", rr.TextDocument(title), static=True)
+
+    def _log_camera(self, obs: Observation, nav: NavAgent | None) -> None:
+        rec = self.rec
+        # Encoded with cv2 directly (rerun's ``.compress()`` goes through PIL); the result is
+        # what ``.compress()`` would log: an encoded JPEG and a PNG depth image.
+        bgr = cv2.cvtColor(np.ascontiguousarray(obs.rgb), cv2.COLOR_RGB2BGR)
+        ok, jpg = cv2.imencode(".jpg", bgr, [cv2.IMWRITE_JPEG_QUALITY, self.jpeg_quality])
+        if ok:
+            rec.log("camera/rgb", rr.EncodedImage(contents=jpg.tobytes(), media_type="image/jpeg"))
+        k = self.depth_downsample
+        depth = np.asarray(obs.depth)[::k, ::k]
+        mm = np.clip(np.nan_to_num(depth, nan=0.0, posinf=0.0) * 1000.0, 0, 65535)
+        ok, png = cv2.imencode(".png", mm.astype(np.uint16), [cv2.IMWRITE_PNG_COMPRESSION, 3])
+        if ok:
+            rec.log(
+                "camera/depth",
+                rr.EncodedDepthImage(png.tobytes(), media_type="image/png", meter=1000.0),
+            )
+        dets = nav.world.last_detections if nav is not None and nav.world is not None else []
+        if dets:
+            rec.log(
+                "camera/detections",
+                rr.Boxes2D(
+                    array=np.array([d.box for d in dets], dtype=np.float32),
+                    array_format=rr.Box2DFormat.XYXY,
+                    labels=[f"{d.label} {d.score:.2f}" for d in dets],
+                    colors=[label_colour(d.label) for d in dets],
+                ),
+            )
+        else:
+            rec.log("camera/detections", rr.Clear(recursive=False))
+
+    def _log_tree(self, step: int, action_name: str, nav: NavAgent) -> None:
+        rec = self.rec
+        root = nav.root
+        assert root is not None
+        rec.log(
+            "tree/text",
+            rr.TextDocument(status_markdown(root, nav.tree_name), media_type=rr.MediaType.MARKDOWN),
+        )
+        nodes, edges = tree_to_graph(root)
+        rec.log(
+            "tree/graph",
+            rr.GraphNodes(
+                node_ids=[n[0] for n in nodes],
+                labels=[n[1] for n in nodes],
+                colors=[status_colour(n[2]) for n in nodes],
+            ),
+            rr.GraphEdges(edges=edges, graph_type="directed"),
+        )
+        now = status_map(root)
+        for nid, (name, status, feedback) in now.items():
+            old = self._prev_status.get(nid, (name, "INVALID", ""))[1]
+            if old != status:
+                fb = f' "{feedback}"' if feedback else ""
+                level = rr.TextLogLevel.WARN if status == "FAILURE" else rr.TextLogLevel.DEBUG
+                rec.log("events", rr.TextLog(f"{name}: {old} → {status}{fb}", level=level))
+        self._prev_status = now
+        acting = _acting_feedback(root, action_name)
+        rec.log(
+            "events",
+            rr.TextLog(f"step {step}: {action_name} — {acting}", level=rr.TextLogLevel.INFO),
+        )
+
+    def _log_blackboard(self, step: int, nav: NavAgent) -> None:
+        rec = self.rec
+        for key in WATCHED_KEYS:
+            try:
+                text = _short(nav.blackboard_value(key))
+            except Exception:  # a key the tree never wrote
+                continue
+            if self._prev_bb.get(key) != text:
+                rec.log(
+                    "blackboard",
+                    rr.TextLog(f"step {step}: {key} = {text}", level=rr.TextLogLevel.INFO),
+                )
+                self._prev_bb[key] = text
+        try:
+            events = nav.blackboard_value("events")
+        except Exception:
+            events = None
+        if isinstance(events, list):
+            for ev in events[self._prev_events :]:
+                rec.log(
+                    "blackboard", rr.TextLog(f"step {step}: event {ev}", level=rr.TextLogLevel.INFO)
+                )
+            self._prev_events = len(events)
+
+    def _log_stats(self, nav: NavAgent) -> None:
+        rec = self.rec
+        world = nav.world
+        rec.log("stats/model_calls", rr.Scalars(float(nav.perception.stats.total_calls())))
+        if world is not None:
+            fronts = _cached_frontiers(world)
+            if fronts is not None:
+                rec.log("stats/frontiers", rr.Scalars(float(len(fronts))))
+            rec.log("stats/candidates", rr.Scalars(float(len(world.objects.candidates()))))
+
+    # -- maps --------------------------------------------------------------------------
+    def _map_due(self, step: int, spec: GridSpec) -> bool:
+        return (
+            self._last_map_step is None
+            or spec != self._last_spec
+            or step - self._last_map_step >= self.map_every
+        )
+
+    def _log_maps(self, step: int, obs: Observation, nav: NavAgent) -> None:
+        world = nav.world
+        assert world is not None
+        spec = world.maps.spec
+        if self._map_due(step, spec) or self._frame is None:
+            self._log_map_images(step, (obs.pose.x, obs.pose.y), nav)
+        frame = self._frame
+        assert frame is not None
+        self._log_overlays(obs, nav, frame)
+
+    def _crop(self, nav: NavAgent, here: tuple[float, float]) -> _MapFrame:
+        """A crop of the grid around everything seen so far (it only ever widens)."""
+        world = nav.world
+        assert world is not None
+        m = world.maps
+        spec = m.spec
+        seen = m["explored"] | m["obstacle"]
+        rows, cols = np.nonzero(seen)
+        pts_x = [here[0]]
+        pts_y = [here[1]]
+        if rows.size:
+            xs, ys = spec.cell_to_world(
+                np.array([rows.min(), rows.max()]), np.array([cols.min(), cols.max()])
+            )
+            pts_x += [float(xs.min()), float(xs.max())]
+            pts_y += [float(ys.min()), float(ys.max())]
+        mg = self.crop_margin_m
+        box = (min(pts_x) - mg, min(pts_y) - mg, max(pts_x) + mg, max(pts_y) + mg)
+        if self._crop_world is not None:
+            a = self._crop_world
+            box = (min(a[0], box[0]), min(a[1], box[1]), max(a[2], box[2]), max(a[3], box[3]))
+        self._crop_world = box
+        r0, c0 = spec.cell_of(box[0], box[1])
+        r1, c1 = spec.cell_of(box[2], box[3])
+        r0, c0 = max(r0, 0), max(c0, 0)
+        r1, c1 = min(r1 + 1, spec.rows), min(c1 + 1, spec.cols)
+        if r1 <= r0 or c1 <= c0:
+            r0, r1, c0, c1 = 0, spec.rows, 0, spec.cols
+        return _MapFrame(spec, r0, r1, c0, c1)
+
+    def _log_map_images(self, step: int, here: tuple[float, float], nav: NavAgent) -> None:
+        world = nav.world
+        assert world is not None
+        m = world.maps
+        frame = self._crop(nav, here)
+        win = (slice(frame.r0, frame.r1), slice(frame.c0, frame.c1))
+
+        def layer(name: str) -> npt.NDArray[Any]:
+            # Rows follow +y on the grid; flip so +y is up in the image.
+            return np.asarray(m[name][win])[::-1]
+
+        rec = self.rec
+        occ = np.empty((frame.r1 - frame.r0, frame.c1 - frame.c0, 3), dtype=np.uint8)
+        occ[:] = _OCC_UNKNOWN
+        occ[layer("explored")] = _OCC_EXPLORED
+        occ[layer("navigable")] = _OCC_NAVIGABLE
+        occ[layer("obstacle")] = _OCC_OBSTACLE
+        nearest = rr.components.MagnificationFilter.Nearest
+        rec.log(
+            "map/occupancy",
+            rr.EncodedImage(
+                contents=_png(occ),
+                media_type="image/png",
+                magnification_filter=nearest,
+                draw_order=0.0,
+            ),
+        )
+        value_range = (0.0, 0.0)
+        if "value" in m and "value_conf" in m:
+            val = layer("value")
+            val2 = val[..., 0] if val.ndim == 3 else val
+            img, value_range = _colourise(val2, layer("value_conf") > 0, cv2.COLORMAP_VIRIDIS)
+            rec.log(
+                "map/value",
+                rr.EncodedImage(
+                    contents=_png(img),
+                    media_type="image/png",
+                    magnification_filter=nearest,
+                    draw_order=0.0,
+                ),
+            )
+        height_range = (0.0, 0.0)
+        if "height" in m and "height_known" in m:
+            img, height_range = _colourise(
+                layer("height"), layer("height_known").astype(bool), cv2.COLORMAP_TURBO
+            )
+            rec.log(
+                "map/height",
+                rr.EncodedImage(
+                    contents=_png(img),
+                    media_type="image/png",
+                    magnification_filter=nearest,
+                    draw_order=0.0,
+                ),
+            )
+        rec.log(
+            "map/spec",
+            rr.TextDocument(
+                f"{frame.describe()}\n\nvalue colour range [{value_range[0]:.3f}, "
+                f"{value_range[1]:.3f}]; height colour range [{height_range[0]:.2f}, "
+                f"{height_range[1]:.2f}] m\n\npixel (u, v) = ((x - origin_x)/res - c0, "
+                f"(origin_y + r1*res - y)/res)",
+                media_type=rr.MediaType.MARKDOWN,
+            ),
+        )
+        self._frame = frame
+        self._last_spec = m.spec
+        self._last_map_step = step
+
+    def _log_overlays(self, obs: Observation, nav: NavAgent, frame: _MapFrame) -> None:
+        world = nav.world
+        assert world is not None
+        rec = self.rec
+        traj = np.array(self._trajectory, dtype=np.float64)
+        rec.log(
+            "map/trajectory",
+            rr.LineStrips2D(
+                [frame.to_px(traj[:, 0], traj[:, 1])],
+                colors=[_TRAJ_COLOUR],
+                radii=[0.6],
+                draw_order=5.0,
+            ),
+        )
+        path = world.last_path
+        if path is not None and len(path.waypoints) >= 2:
+            wp = np.array(path.waypoints, dtype=np.float64)
+            rec.log(
+                "map/path",
+                rr.LineStrips2D(
+                    [frame.to_px(wp[:, 0], wp[:, 1])],
+                    colors=[_PATH_COLOUR],
+                    radii=[0.5],
+                    draw_order=6.0,
+                ),
+            )
+        else:
+            rec.log("map/path", rr.Clear(recursive=False))
+        fronts = _cached_frontiers(world)
+        if fronts is not None:  # computed by the tree this step; otherwise keep the last ones
+            self._frontiers = [(f.id, f.waypoint) for f in fronts]
+        if self._frontiers:
+            fw = np.array([xy for _, xy in self._frontiers], dtype=np.float64)
+            rec.log(
+                "map/frontiers",
+                rr.Points2D(
+                    frame.to_px(fw[:, 0], fw[:, 1]),
+                    labels=[str(fid) for fid, _ in self._frontiers],
+                    colors=[_FRONTIER_COLOUR],
+                    radii=[2.5],
+                    draw_order=7.0,
+                ),
+            )
+        else:
+            rec.log("map/frontiers", rr.Clear(recursive=False))
+        cands = world.objects.candidates()
+        if cands:
+            cw = np.array([c.centre for c in cands], dtype=np.float64)
+            rec.log(
+                "map/candidates",
+                rr.Points2D(
+                    frame.to_px(cw[:, 0], cw[:, 1]),
+                    labels=[f"{c.id}:{c.label}" for c in cands],
+                    colors=[
+                        _GREY if world.is_blacklisted(c.id) else label_colour(c.label)
+                        for c in cands
+                    ],
+                    radii=[3.0],
+                    draw_order=8.0,
+                ),
+            )
+        else:
+            rec.log("map/candidates", rr.Clear(recursive=False))
+        pose = obs.pose
+        here = frame.to_px([pose.x], [pose.y])
+        length = 0.5 / frame.spec.resolution  # half a metre, in pixels
+        # +y is up in the image, so a heading's v component is negated.
+        vec = np.array([[math.cos(pose.yaw) * length, -math.sin(pose.yaw) * length]])
+        rec.log(
+            "map/agent",
+            rr.Points2D(here, colors=[_AGENT_COLOUR], radii=[3.0], draw_order=9.0),
+            rr.Arrows2D(
+                origins=here, vectors=vec, colors=[_AGENT_COLOUR], radii=[0.8], draw_order=9.0
+            ),
+        )
+
+    # -- closing -----------------------------------------------------------------------
+    def close(self) -> None:
+        """Log a final map if the last one is stale, flush, and close the file (idempotent)."""
+        if self._closed:
+            return
+        nav = self._last_agent
+        if (
+            nav is not None
+            and nav.world is not None
+            and self._last_map_step is not None
+            and self._last_map_step != self._last_step
+        ):
+            self.rec.set_time("step", sequence=self._last_step)
+            self._log_map_images(self._last_step, self._trajectory[-1], nav)
+        self._closed = True
+        try:
+            self.rec.flush()
+        finally:
+            self.rec.disconnect()
+        if self.path is not None:
+            log.info(
+                "recorder: %d steps written to %s (%.1f MB)",
+                self.steps_logged,
+                self.path,
+                self.path.stat().st_size / 1e6 if self.path.exists() else 0.0,
+            )
+
+    def __enter__(self) -> EpisodeRecorder:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        if not getattr(self, "_closed", True):
+            log.warning("EpisodeRecorder for %s was not closed", getattr(self, "path", None))
+
+
+def _cached_frontiers(world: WorldModel) -> list[Frontier] | None:
+    """This step's frontiers if the tree already extracted them, else ``None``.
+
+    ``WorldModel.frontiers()`` is not side-effect free (the frontier tracker matches ids
+    against its previous call), so the recorder never triggers an extraction itself:
+    recording must not change what the agent does.
+    """
+    cached = getattr(world, "_frontiers", None)
+    return cached if isinstance(cached, list) else None
+
+
+def _acting_feedback(root: Any, action_name: str) -> str:
+    """The feedback of the leaf that emitted this tick's action (best effort)."""
+    chosen = ""
+    for node in root.iterate():
+        if node.children or node.status.name == "INVALID":
+            continue
+        fb = str(node.feedback_message or "")
+        if getattr(node, "ACTS", False) and fb.startswith(action_name):
+            chosen = f"{node.name}: {fb}"
+    return chosen or "(no acting leaf reported feedback)"
+
+
+def default_blueprint() -> rrb.Blueprint:
+    """The viewer layout: camera and depth, the maps, the tree graph and text, the logs."""
+    overlays = ["map/frontiers", "map/candidates", "map/agent", "map/trajectory", "map/path"]
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(
+                rrb.Spatial2DView(
+                    name="camera", origin="camera", contents=["camera/rgb", "camera/detections"]
+                ),
+                rrb.Spatial2DView(name="depth", origin="camera/depth"),
+                rrb.TimeSeriesView(name="stats", origin="stats"),
+            ),
+            rrb.Vertical(
+                rrb.Spatial2DView(name="map", origin="map", contents=["map/occupancy", *overlays]),
+                rrb.Tabs(
+                    rrb.Spatial2DView(
+                        name="value map", origin="map", contents=["map/value", *overlays]
+                    ),
+                    rrb.Spatial2DView(
+                        name="height map",
+                        origin="map",
+                        contents=["map/height", "map/agent", "map/trajectory"],
+                    ),
+                    rrb.TextDocumentView(name="map spec", origin="map/spec"),
+                ),
+            ),
+            rrb.Vertical(
+                rrb.GraphView(name="tree", origin="tree/graph"),
+                rrb.Tabs(
+                    rrb.TextDocumentView(name="tree text", origin="tree/text"),
+                    rrb.TextLogView(name="events", origin="events"),
+                    rrb.TextLogView(name="blackboard", origin="blackboard"),
+                ),
+            ),
+        ),
+        collapse_panels=False,
+    )
