@@ -85,8 +85,10 @@ def cmd_sim_gen(args: argparse.Namespace) -> int:
     path = save_house(house, out / f"house-{args.seed}.{args.format}")
     png = save_png(out / f"house-{args.seed}.png", draw_topdown(rasterize(house)))
     types = ", ".join(f"{r.id}:{'+'.join(r.types)}" for r in house.rooms)
-    print(f"house {house.name}: {len(house.rooms)} rooms, {house.floor_area_m2:.0f} m², "
-          f"{len(house.doors)} doors, {len(house.objects)} objects")
+    print(
+        f"house {house.name}: {len(house.rooms)} rooms, {house.floor_area_m2:.0f} m², "
+        f"{len(house.doors)} doors, {len(house.objects)} objects"
+    )
     print(f"rooms: {types}")
     print(f"wrote {path}")
     print(f"wrote {png}")
@@ -144,8 +146,10 @@ def cmd_episodes_gen(args: argparse.Namespace) -> int:
     counts: dict[str, int] = {}
     for e in episodes:
         counts[e.granularity.value] = counts.get(e.granularity.value, 0) + 1
-    print(f"wrote {len(episodes)} episodes to {out}: " +
-          ", ".join(f"{k} {v}" for k, v in counts.items()))
+    print(
+        f"wrote {len(episodes)} episodes to {out}: "
+        + ", ".join(f"{k} {v}" for k, v in counts.items())
+    )
     return 0
 
 
@@ -162,7 +166,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .trees.builders import tree_names
 
     if args.tree not in tree_names():
-        raise SapNavError(f"--tree: unknown tree {args.tree!r}; choose from {', '.join(tree_names())}")
+        raise SapNavError(
+            f"--tree: unknown tree {args.tree!r}; choose from {', '.join(tree_names())}"
+        )
     cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
     house, seed, path = _load_house(args.house)
     ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
@@ -170,17 +176,27 @@ def cmd_run(args: argparse.Namespace) -> int:
         goal = RuleBasedParser().parse(args.instruction)  # reference parse for the metrics
         start = Pose(x=args.start[0], y=args.start[1], yaw=args.start[2]) if args.start else None
         try:
-            episode = episode_for_goal(house, args.instruction, goal, seed=args.seed,
-                                       house_ref=ref, config=cfg, start=start)
+            episode = episode_for_goal(
+                house,
+                args.instruction,
+                goal,
+                seed=args.seed,
+                house_ref=ref,
+                config=cfg,
+                start=start,
+            )
         except ValueError as exc:
             raise SapNavError(str(exc)) from exc
     else:
         level = Granularity(args.granularity)
-        episodes = generate_episodes(house, 1, seed=args.seed, house_ref=ref, config=cfg,
-                                     levels=(level,))
+        episodes = generate_episodes(
+            house, 1, seed=args.seed, house_ref=ref, config=cfg, levels=(level,)
+        )
         if not episodes:
-            raise SapNavError(f"house {house.name} has no {level.value}-level episode; "
-                              "try another --house or --granularity")
+            raise SapNavError(
+                f"house {house.name} has no {level.value}-level episode; "
+                "try another --house or --granularity"
+            )
         episode = episodes[0]
     env = SimEnv(cfg, house_loader=lambda _ref: house)
     suite = make_sim_suite(args.profile)
@@ -190,8 +206,10 @@ def cmd_run(args: argparse.Namespace) -> int:
         from .viz.recording import EpisodeRecorder
 
         recorder = EpisodeRecorder(args.record, tree_name=args.tree)
-    print(f"episode {episode.episode_id}: {episode.instruction!r} "
-          f"({episode.granularity.value}, {episode.geodesic_distance:.1f} m from the goal)")
+    print(
+        f"episode {episode.episode_id}: {episode.instruction!r} "
+        f"({episode.granularity.value}, {episode.geodesic_distance:.1f} m from the goal)"
+    )
 
     def on_step(step: int, obs, action, ag) -> None:  # type: ignore[no-untyped-def]
         if args.show_tree and isinstance(ag, NavAgent):
@@ -207,15 +225,16 @@ def cmd_run(args: argparse.Namespace) -> int:
             recorder.close()
     print(f"success: {result.success}")
     print(f"SPL: {result.spl:.3f}   SoftSPL: {result.soft_spl:.3f}")
-    print(f"steps: {result.steps}   path length: {result.path_length:.2f} m   "
-          f"distance to goal: {result.distance_to_goal:.2f} m")
+    print(
+        f"steps: {result.steps}   path length: {result.path_length:.2f} m   "
+        f"distance to goal: {result.distance_to_goal:.2f} m"
+    )
     print(f"outcome: {result.failure_cause}" + (f" ({result.error})" if result.error else ""))
     calls = ", ".join(f"{k} {v}" for k, v in sorted(result.model_calls.items())) or "none"
     print(f"model calls: {sum(result.model_calls.values())} ({calls})")
     if args.topdown:
-        from .viz.topdown import draw_episode
-
         from .sim.topdown import save_png
+        from .viz.topdown import draw_episode
 
         print(f"wrote {save_png(args.topdown, draw_episode(env, agent, episode))}")
     if args.record:
@@ -250,8 +269,9 @@ def build_parser() -> argparse.ArgumentParser:
         dest="episodes_command", required=True
     )
     eg = ep.add_parser("gen", help="generate episodes at the four granularities")
-    eg.add_argument("--houses", nargs="+", required=True,
-                    help="seeds, seed ranges (0-9) or house files")
+    eg.add_argument(
+        "--houses", nargs="+", required=True, help="seeds, seed ranges (0-9) or house files"
+    )
     eg.add_argument("--per-level", type=int, default=5)
     eg.add_argument("--seed", type=int, default=0, help="seed of the episode sampler")
     eg.add_argument("--out", required=True, help="output file (.json or .jsonl)")
@@ -260,15 +280,26 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("run", help="run one episode in the embedded simulator")
     r.add_argument("--house", default="0", help="generator seed or house file (default 0)")
-    r.add_argument("--granularity", default="scene",
-                   choices=["scene", "room", "region", "instance"],
-                   help="level of the generated instruction (ignored with --instruction)")
+    r.add_argument(
+        "--granularity",
+        default="scene",
+        choices=["scene", "room", "region", "instance"],
+        help="level of the generated instruction (ignored with --instruction)",
+    )
     r.add_argument("--instruction", default=None, help="your own instruction text")
-    r.add_argument("--start", type=_parse_pose, default=None,
-                   help="start pose x,y,yaw for --instruction (default: drawn)")
+    r.add_argument(
+        "--start",
+        type=_parse_pose,
+        default=None,
+        help="start pose x,y,yaw for --instruction (default: drawn)",
+    )
     r.add_argument("--tree", default="vlfm", help="tree name (sapnav tree list)")
-    r.add_argument("--profile", default="realistic", choices=["perfect", "realistic", "hard"],
-                   help="simulated perception profile")
+    r.add_argument(
+        "--profile",
+        default="realistic",
+        choices=["perfect", "realistic", "hard"],
+        help="simulated perception profile",
+    )
     r.add_argument("--config", default=None, help="SapNavConfig YAML")
     r.add_argument("--seed", type=int, default=0, help="episode seed")
     r.add_argument("--record", default=None, help="write a rerun recording (.rrd)")

@@ -1,1 +1,3 @@
-"""Active Viewpoint Verification: sufficiency evaluation, viewpoint selection with 2.5D ray-cast visibility, target verification and the blacklist."""
+"""Active Viewpoint Verification: sufficiency evaluation, viewpoint selection with 2.5D ray-cast
+visibility, target verification and the blacklist.
+"""

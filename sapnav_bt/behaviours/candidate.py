@@ -18,8 +18,9 @@ class DetectCandidate(SapNavBehaviour):
     READS = ("goal", "world", "candidate")
     WRITES = ("candidate", "events")
 
-    def __init__(self, name: str | None = None, min_score: float = 0.0,
-                 min_detections: int = 1) -> None:
+    def __init__(
+        self, name: str | None = None, min_score: float = 0.0, min_detections: int = 1
+    ) -> None:
         super().__init__(name)
         self.min_score = min_score
         self.min_detections = min_detections
@@ -30,7 +31,8 @@ class DetectCandidate(SapNavBehaviour):
         world = self.bb.require("world")
         current = self.bb.get("candidate")
         pool = [
-            c for c in world.objects.candidates(goal.category)
+            c
+            for c in world.objects.candidates(goal.category)
             if not world.is_blacklisted(c.id)
             and c.max_score >= self.min_score
             and c.n_detections >= self.min_detections

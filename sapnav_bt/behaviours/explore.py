@@ -68,8 +68,10 @@ class Explore(SapNavBehaviour):
                 previous = None
                 continue
             if frontier.id != previous:
-                self.event(f"frontier {frontier.id} at {frontier.waypoint[0]:.2f},"
-                           f"{frontier.waypoint[1]:.2f}")
+                self.event(
+                    f"frontier {frontier.id} at {frontier.waypoint[0]:.2f},"
+                    f"{frontier.waypoint[1]:.2f}"
+                )
             self.bb.set("frontier", frontier.id)
             if action is None:  # reached the frontier point: look around by turning
                 action = Action.TURN_LEFT

@@ -60,8 +60,7 @@ class KeySpec:
             return
         if self.types and not isinstance(value, self.types):
             raise TreeError(
-                f"blackboard key {self.name!r} expects {self.type_name}, "
-                f"got {type(value).__name__}"
+                f"blackboard key {self.name!r} expects {self.type_name}, got {type(value).__name__}"
             )
 
 

@@ -12,14 +12,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from enum import Enum, IntEnum
+from enum import IntEnum, StrEnum
 from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from .errors import InputError, ObservationError
+from .errors import ObservationError
 
 FloatArray = npt.NDArray[np.float32]
 UInt8Array = npt.NDArray[np.uint8]
@@ -113,7 +113,7 @@ class Action(IntEnum):
     TURN_RIGHT = 3
 
 
-class Granularity(str, Enum):
+class Granularity(StrEnum):
     """Instruction granularity (LangMap's levels; LangMap's code calls ``scene`` ``object``)."""
 
     SCENE = "scene"
@@ -249,9 +249,7 @@ def validate_images(rgb: Any, depth: Any) -> None:
     if rgb.ndim != 3 or rgb.shape[2] != 3:
         raise ObservationError(f"expected shape H×W×3, got {rgb.shape}", field="rgb")
     if not isinstance(depth, np.ndarray):
-        raise ObservationError(
-            f"expected a numpy array, got {type(depth).__name__}", field="depth"
-        )
+        raise ObservationError(f"expected a numpy array, got {type(depth).__name__}", field="depth")
     if depth.dtype != np.float32:
         raise ObservationError(f"expected dtype float32, got {depth.dtype}", field="depth")
     if depth.ndim != 2:

@@ -52,13 +52,18 @@ class Vocabulary:
     def from_dict(cls, data: dict[str, Any], source: str = "<dict>") -> Vocabulary:
         """Build from the YAML structure; raises ``SapNavError`` naming the bad entry."""
         try:
-            cats = {_norm(k): tuple(_norm(s) for s in (v or {}).get("synonyms", []))
-                    for k, v in data["categories"].items()}
-            rooms = {_norm(k): tuple(_norm(s) for s in (v or {}).get("synonyms", []))
-                     for k, v in data["room_types"].items()}
+            cats = {
+                _norm(k): tuple(_norm(s) for s in (v or {}).get("synonyms", []))
+                for k, v in data["categories"].items()
+            }
+            rooms = {
+                _norm(k): tuple(_norm(s) for s in (v or {}).get("synonyms", []))
+                for k, v in data["room_types"].items()
+            }
             groups = tuple(frozenset(_norm(c) for c in g) for g in data.get("confusable", []))
-            colours = {_norm(k): (int(v[0]), int(v[1]), int(v[2]))
-                       for k, v in data["colours"].items()}
+            colours = {
+                _norm(k): (int(v[0]), int(v[1]), int(v[2])) for k, v in data["colours"].items()
+            }
             materials = tuple(_norm(m) for m in data["materials"])
             sizes = tuple(_norm(m) for m in data["sizes"])
             shapes = tuple(_norm(m) for m in data["shapes"])
@@ -69,9 +74,15 @@ class Vocabulary:
             if unknown:
                 raise SapNavError(f"{source}: confusable group names unknown {sorted(unknown)}")
         return cls(
-            categories=tuple(cats), room_types=tuple(rooms), category_synonyms=cats,
-            room_synonyms=rooms, confusable_groups=groups, colours=colours,
-            materials=materials, sizes=sizes, shapes=shapes,
+            categories=tuple(cats),
+            room_types=tuple(rooms),
+            category_synonyms=cats,
+            room_synonyms=rooms,
+            confusable_groups=groups,
+            colours=colours,
+            materials=materials,
+            sizes=sizes,
+            shapes=shapes,
         )
 
     # -- lookup -------------------------------------------------------------------------

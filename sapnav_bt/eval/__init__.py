@@ -1,1 +1,3 @@
-"""Evaluation: metrics, the episode runner, scripted agents, benchmark suites, dataset loaders, executors and reports."""
+"""Evaluation: metrics, the episode runner, scripted agents, benchmark suites, dataset loaders,
+executors and reports.
+"""

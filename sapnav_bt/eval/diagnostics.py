@@ -57,7 +57,8 @@ class EpisodeDiagnostics:
         self.has_ground_truth = True
         if self._target_iids is None:
             self._target_iids = [
-                priv.raster.object_iid[t] for t in self.episode.target_ids
+                priv.raster.object_iid[t]
+                for t in self.episode.target_ids
                 if t in priv.raster.object_iid
             ]
         if not self._target_iids:
@@ -101,8 +102,11 @@ class EpisodeDiagnostics:
                 if truth in targets:
                     return "stopped_away_from_target"
         if not result.stop_called and result.steps >= self.episode.max_steps:
-            return "step_budget" if self.saw_target or not self.has_ground_truth else (
-                "never_saw_target")
+            return (
+                "step_budget"
+                if self.saw_target or not self.has_ground_truth
+                else ("never_saw_target")
+            )
         if self.has_ground_truth and not self.saw_target:
             return "never_saw_target"
         if result.stop_called:

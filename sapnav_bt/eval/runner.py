@@ -73,25 +73,38 @@ def run_episode(
         msg = f"{type(exc).__name__}: {exc}"
         try:
             return episode_result_from_env(
-                env, episode, tree=name, failure_cause="error", error=msg,
-                model_calls=_calls(agent), wall_time_s=time.perf_counter() - t0,
+                env,
+                episode,
+                tree=name,
+                failure_cause="error",
+                error=msg,
+                model_calls=_calls(agent),
+                wall_time_s=time.perf_counter() - t0,
             )
         except Exception:  # the environment itself is broken
             return episode_result(
-                episode, stop_called=False, distance_to_goal=float("inf"), path_length=0.0,
-                steps=0, tree=name, failure_cause="error", error=msg,
+                episode,
+                stop_called=False,
+                distance_to_goal=float("inf"),
+                path_length=0.0,
+                steps=0,
+                tree=name,
+                failure_cause="error",
+                error=msg,
                 wall_time_s=time.perf_counter() - t0,
             )
     stop_called = bool(getattr(env, "stop_called", False))
     base = episode_result_from_env(env, episode, tree=name)
     cause = diag.failure_cause(base, agent if isinstance(agent, NavAgent) else None)
-    return base.model_copy(update={
-        "failure_cause": cause,
-        "stop_called": stop_called,
-        "model_calls": _calls(agent),
-        "diagnostics": diag.summary(agent if isinstance(agent, NavAgent) else None),
-        "wall_time_s": time.perf_counter() - t0,
-    })
+    return base.model_copy(
+        update={
+            "failure_cause": cause,
+            "stop_called": stop_called,
+            "model_calls": _calls(agent),
+            "diagnostics": diag.summary(agent if isinstance(agent, NavAgent) else None),
+            "wall_time_s": time.perf_counter() - t0,
+        }
+    )
 
 
 def _calls(agent: object) -> dict[str, int]:

@@ -30,15 +30,17 @@ class Blacklist:
     radius: float = 0.5
     entries: dict[int, BlacklistEntry] = field(default_factory=dict)
 
-    def add(self, candidate_id: int, label: str, x: float, y: float, reason: str,
-            step: int = 0) -> BlacklistEntry:
+    def add(
+        self, candidate_id: int, label: str, x: float, y: float, reason: str, step: int = 0
+    ) -> BlacklistEntry:
         """Reject a candidate."""
         entry = BlacklistEntry(candidate_id, label, x, y, reason, step)
         self.entries[candidate_id] = entry
         return entry
 
-    def contains(self, candidate_id: int, label: str | None = None,
-                 xy: tuple[float, float] | None = None) -> bool:
+    def contains(
+        self, candidate_id: int, label: str | None = None, xy: tuple[float, float] | None = None
+    ) -> bool:
         """Whether a candidate (or one of the same label near ``xy``) was rejected."""
         if candidate_id in self.entries:
             return True

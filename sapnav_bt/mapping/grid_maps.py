@@ -87,9 +87,7 @@ class MapStack:
             cb(old, new)
         return True
 
-    def window(
-        self, x_min: float, y_min: float, x_max: float, y_max: float
-    ) -> tuple[slice, slice]:
+    def window(self, x_min: float, y_min: float, x_max: float, y_max: float) -> tuple[slice, slice]:
         """Row/column slices of the cells covering a box (clipped to the grid)."""
         r0, c0 = self.spec.cell_of(x_min, y_min)
         r1, c1 = self.spec.cell_of(x_max, y_max)

@@ -58,7 +58,9 @@ class DepthProjector:
         self.min_depth = min_depth
         self.max_depth = max_depth
         self.stride = stride
-        vs, us = np.mgrid[stride // 2 : intrinsics.height : stride, stride // 2 : intrinsics.width : stride]
+        vs, us = np.mgrid[
+            stride // 2 : intrinsics.height : stride, stride // 2 : intrinsics.width : stride
+        ]
         self.u = us.ravel().astype(np.int32)
         self.v = vs.ravel().astype(np.int32)
         # camera frame: forward = 1 per metre of z-depth, left = (cx - u)/fx, up = (cy - v)/fy
@@ -88,6 +90,13 @@ class DepthProjector:
         z = (self.camera_height + d * up).astype(np.float32)
         hit = d < self.max_depth - self._hit_tol
         return ProjectedPoints(
-            x=x, y=y, z=z, depth=d.astype(np.float32), hit=hit, u=self.u[keep], v=self.v[keep],
-            pose=pose, max_depth=self.max_depth,
+            x=x,
+            y=y,
+            z=z,
+            depth=d.astype(np.float32),
+            hit=hit,
+            u=self.u[keep],
+            v=self.v[keep],
+            pose=pose,
+            max_depth=self.max_depth,
         )

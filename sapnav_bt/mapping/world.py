@@ -70,19 +70,25 @@ class WorldModel:
         self.intrinsics = intrinsics
         self.camera_height = camera_height
         self.min_depth, self.max_depth = depth_range
-        self.maps = MapStack(mc.resolution, (start.x, start.y), mc.initial_size_m,
-                             mc.grow_margin_m)
+        self.maps = MapStack(mc.resolution, (start.x, start.y), mc.initial_size_m, mc.grow_margin_m)
         radius = config.agent.radius
-        self.obstacles = ObstacleMap(self.maps, intrinsics, camera_height, self.min_depth,
-                                     self.max_depth, radius, mc.obstacles)
+        self.obstacles = ObstacleMap(
+            self.maps,
+            intrinsics,
+            camera_height,
+            self.min_depth,
+            self.max_depth,
+            radius,
+            mc.obstacles,
+        )
         self.heights = HeightMap(self.maps, min_depth=self.min_depth)
         self.values = ValueMap(self.maps, intrinsics, self.max_depth, mc.values)
-        self._objects = ObjectMap(self.maps, intrinsics, camera_height, self.max_depth,
-                                  mc.objects)
+        self._objects = ObjectMap(self.maps, intrinsics, camera_height, self.max_depth, mc.objects)
         self.objects = _Objects(self._objects)
         self.planner = Planner(mc.planner, radius)
-        self.controller = Controller(mc.planner, config.agent.turn_angle_deg,
-                                     config.agent.forward_step)
+        self.controller = Controller(
+            mc.planner, config.agent.turn_angle_deg, config.agent.forward_step
+        )
         self.frontier_tracker = FrontierTracker()
         self._blacklist = Blacklist()
         self.version = 0
@@ -121,8 +127,9 @@ class WorldModel:
     def frontiers(self) -> list[Frontier]:
         """This step's frontiers (computed once per step)."""
         if self._frontiers is None:
-            fr = self.frontier_tracker.extract(self.maps,
-                                               self.config.mapping.obstacles.frontier_min_cells)
+            fr = self.frontier_tracker.extract(
+                self.maps, self.config.mapping.obstacles.frontier_min_cells
+            )
             self._frontiers = [f for f in fr if not self._visited(f.waypoint)]
         return self._frontiers
 
@@ -150,9 +157,16 @@ class WorldModel:
     def plan(self, start: Pose, goals: Sequence[tuple[float, float]], tolerance: float) -> Path:
         """A path to the nearest reachable goal (``PlanningError`` when none)."""
         m = self.maps
-        path = self.planner.plan_to_any(m.spec, m["navigable"], m["explored"], m["obstacle"],
-                                        (start.x, start.y), list(goals),
-                                        goal_tolerance=tolerance, map_version=self.version)
+        path = self.planner.plan_to_any(
+            m.spec,
+            m["navigable"],
+            m["explored"],
+            m["obstacle"],
+            (start.x, start.y),
+            list(goals),
+            goal_tolerance=tolerance,
+            map_version=self.version,
+        )
         self.last_path = path
         return path
 
@@ -192,7 +206,7 @@ class WorldModel:
         rows, cols = cand.rows, cand.cols
         if rows.size == 0:
             return []
-        reach = int(math.ceil(distance / spec.resolution)) + 1
+        reach = math.ceil(distance / spec.resolution) + 1
         r0, r1 = max(int(rows.min()) - reach, 0), min(int(rows.max()) + reach + 1, spec.rows)
         c0, c1 = max(int(cols.min()) - reach, 0), min(int(cols.max()) + reach + 1, spec.cols)
         ok = m["navigable"][r0:r1, c0:c1] & m["explored"][r0:r1, c0:c1]
@@ -219,8 +233,9 @@ class WorldModel:
         cand = self.objects.get(candidate_id)
         if cand is None:
             return
-        self._blacklist.add(candidate_id, cand.label, cand.centre[0], cand.centre[1], reason,
-                            self.step)
+        self._blacklist.add(
+            candidate_id, cand.label, cand.centre[0], cand.centre[1], reason, self.step
+        )
         log.debug("blacklisted candidate %d (%s): %s", candidate_id, cand.label, reason)
 
     def is_blacklisted(self, candidate_id: int) -> bool:

@@ -23,29 +23,73 @@ from ..core.types import AttributeSpec, Goal, Granularity
 from ..core.vocabulary import Vocabulary, load_vocabulary
 
 _LEADS = (
-    "please", "can you", "could you", "would you", "i want you to", "i need you to",
-    "find me", "find", "go find", "go to", "go and find", "bring me to", "bring me",
-    "take me to", "navigate to", "walk to", "move to", "head to", "locate", "look for",
-    "search for", "where is", "where's", "show me", "get to", "get me",
+    "please",
+    "can you",
+    "could you",
+    "would you",
+    "i want you to",
+    "i need you to",
+    "find me",
+    "find",
+    "go find",
+    "go to",
+    "go and find",
+    "bring me to",
+    "bring me",
+    "take me to",
+    "navigate to",
+    "walk to",
+    "move to",
+    "head to",
+    "locate",
+    "look for",
+    "search for",
+    "where is",
+    "where's",
+    "show me",
+    "get to",
+    "get me",
 )
 _ARTICLES = {"the", "a", "an", "my", "our", "your", "that", "this", "some", "any"}
-_ROOM_PREPS = (" in the ", " in my ", " in our ", " in a ", " in an ", " inside the ",
-               " in ", " inside ")
+_ROOM_PREPS = (
+    " in the ",
+    " in my ",
+    " in our ",
+    " in a ",
+    " in an ",
+    " inside the ",
+    " in ",
+    " inside ",
+)
 _REGION_SPLIT = (" that has ", " that have ", " which has ", " which have ", " with ")
 _RELATIONS = {
-    "near": "near", "next to": "near", "beside": "near", "by": "near", "close to": "near",
+    "near": "near",
+    "next to": "near",
+    "beside": "near",
+    "by": "near",
+    "close to": "near",
     "near to": "near",
 }
 _ADJECTIVES = {
-    "wooden": ("material", "wood"), "metallic": ("material", "metal"),
-    "metal": ("material", "metal"), "plastic": ("material", "plastic"),
-    "glass": ("material", "glass"), "fabric": ("material", "fabric"),
-    "leather": ("material", "leather"), "ceramic": ("material", "ceramic"),
-    "stone": ("material", "stone"), "wicker": ("material", "wicker"),
+    "wooden": ("material", "wood"),
+    "metallic": ("material", "metal"),
+    "metal": ("material", "metal"),
+    "plastic": ("material", "plastic"),
+    "glass": ("material", "glass"),
+    "fabric": ("material", "fabric"),
+    "leather": ("material", "leather"),
+    "ceramic": ("material", "ceramic"),
+    "stone": ("material", "stone"),
+    "wicker": ("material", "wicker"),
     "wood": ("material", "wood"),
-    "big": ("size", "large"), "large": ("size", "large"), "huge": ("size", "large"),
-    "small": ("size", "small"), "little": ("size", "small"), "tiny": ("size", "small"),
-    "medium": ("size", "medium"), "mid sized": ("size", "medium"),
+    "big": ("size", "large"),
+    "large": ("size", "large"),
+    "huge": ("size", "large"),
+    "small": ("size", "small"),
+    "little": ("size", "small"),
+    "tiny": ("size", "small"),
+    "medium": ("size", "medium"),
+    "mid sized": ("size", "medium"),
     "gray": ("colour", "grey"),
 }
 
@@ -96,7 +140,7 @@ class RuleBasedParser:
             changed = False
             for lead in sorted(_LEADS, key=len, reverse=True):
                 if t == lead or t.startswith(lead + " "):
-                    t = t[len(lead):].strip()
+                    t = t[len(lead) :].strip()
                     changed = True
         return t
 
@@ -124,16 +168,14 @@ class RuleBasedParser:
                     near.append(m)
         return ", ".join(near[:5]) if near else "none close"
 
-    def _noun_phrase(
-        self, text: str, original: str
-    ) -> tuple[str, list[AttributeSpec]]:
+    def _noun_phrase(self, text: str, original: str) -> tuple[str, list[AttributeSpec]]:
         """Category and attributes of a noun phrase like "tall red wooden chair near the bed"."""
         attrs: list[AttributeSpec] = []
         relation_part = ""
         for phrase in sorted(_RELATIONS, key=len, reverse=True):
             m = re.search(rf"\b{phrase}\b", text)
             if m:
-                relation_part = text[m.end():].strip()
+                relation_part = text[m.end() :].strip()
                 rel_kind = _RELATIONS[phrase]
                 text = text[: m.start()].strip()
                 ref_words = self._strip_articles(relation_part.split())
@@ -141,7 +183,9 @@ class RuleBasedParser:
                 if ref is None:
                     raise InputError(
                         f"cannot tell what {relation_part!r} is in {original!r}; nearest "
-                        f"categories: {self._nearest(ref_words)}", field="instruction")
+                        f"categories: {self._nearest(ref_words)}",
+                        field="instruction",
+                    )
                 attrs.append(AttributeSpec(kind="relation", value=ref[0], relation=rel_kind))
                 break
         words = self._strip_articles(text.split())
@@ -149,7 +193,9 @@ class RuleBasedParser:
         if found is None:
             raise InputError(
                 f"no object category found in {original!r}; nearest vocabulary entries: "
-                f"{self._nearest(words)}", field="instruction")
+                f"{self._nearest(words)}",
+                field="instruction",
+            )
         category, start, _ = found
         adjs = self._adjectives
         i = 0
@@ -187,7 +233,9 @@ class RuleBasedParser:
         near = difflib.get_close_matches(phrase, rooms, n=3, cutoff=0.4)
         raise InputError(
             f"unknown room {phrase!r} in {original!r}; nearest room types: "
-            f"{', '.join(near) if near else ', '.join(rooms[:5])}", field="instruction")
+            f"{', '.join(near) if near else ', '.join(rooms[:5])}",
+            field="instruction",
+        )
 
     # -- the protocol ------------------------------------------------------------------
     def parse(self, instruction: str) -> Goal:
@@ -209,7 +257,7 @@ class RuleBasedParser:
             idx = f" {t} ".rfind(prep)
             if idx >= 0:
                 head = f" {t} "[:idx].strip()
-                tail = f" {t} "[idx + len(prep):].strip()
+                tail = f" {t} "[idx + len(prep) :].strip()
                 if head and tail:
                     room = self._room(tail, instruction)
                     t = head
@@ -217,8 +265,9 @@ class RuleBasedParser:
         category, attrs = self._noun_phrase(t, instruction)
         if region:
             if room is None:
-                raise InputError(f"a region ({region!r}) needs a room in {instruction!r}",
-                                 field="instruction")
+                raise InputError(
+                    f"a region ({region!r}) needs a room in {instruction!r}", field="instruction"
+                )
             gran = Granularity.REGION
         elif room is not None:
             gran = Granularity.ROOM
@@ -226,5 +275,10 @@ class RuleBasedParser:
             gran = Granularity.INSTANCE
         else:
             gran = Granularity.SCENE
-        return Goal(granularity=gran, category=category, room_type=room,
-                    region_description=region, attributes=tuple(attrs))
+        return Goal(
+            granularity=gran,
+            category=category,
+            room_type=room,
+            region_description=region,
+            attributes=tuple(attrs),
+        )

@@ -95,9 +95,16 @@ class PerceptionSuite:
     def backends(self) -> list[object]:
         """Every distinct backend object in the suite."""
         out: list[object] = []
-        for b in (self.detector, self.room_classifier, self.region_matcher,
-                  self.sufficiency_scorer, self.verifier, self.scene_encoder,
-                  self.image_text, self.parser):
+        for b in (
+            self.detector,
+            self.room_classifier,
+            self.region_matcher,
+            self.sufficiency_scorer,
+            self.verifier,
+            self.scene_encoder,
+            self.image_text,
+            self.parser,
+        ):
             if all(b is not o for o in out):
                 out.append(b)
         return out
@@ -125,25 +132,35 @@ class PerceptionSuite:
     def detect(self, observation: Observation, queries: Sequence[str]) -> list[Detection]:
         """Open-vocabulary detections of ``queries``."""
         qs = tuple(queries)
-        return self._call("detect", (view_key(observation), qs),
-                          lambda: self.detector.detect(observation, qs))
+        return self._call(
+            "detect", (view_key(observation), qs), lambda: self.detector.detect(observation, qs)
+        )
 
     def classify_room(self, views: Sequence[Observation]) -> RoomClassification:
         """Room types of a snapshot."""
         vs = tuple(views)
-        return self._call("classify_room", tuple(view_key(v) for v in vs),
-                          lambda: self.room_classifier.classify_room(vs))
+        return self._call(
+            "classify_room",
+            tuple(view_key(v) for v in vs),
+            lambda: self.room_classifier.classify_room(vs),
+        )
 
     def match_region(self, views: Sequence[Observation], description: str) -> RegionMatch:
         """Does a room's snapshot match a region description?"""
         vs = tuple(views)
-        return self._call("match_region", (*(view_key(v) for v in vs), description),
-                          lambda: self.region_matcher.match_region(vs, description))
+        return self._call(
+            "match_region",
+            (*(view_key(v) for v in vs), description),
+            lambda: self.region_matcher.match_region(vs, description),
+        )
 
     def score_sufficiency(self, observation: Observation, candidate: Detection) -> Sufficiency:
         """Visibility + perspective of a candidate."""
-        return self._call("sufficiency", (view_key(observation), *detection_key(candidate)),
-                          lambda: self.sufficiency_scorer.score_view(observation, candidate))
+        return self._call(
+            "sufficiency",
+            (view_key(observation), *detection_key(candidate)),
+            lambda: self.sufficiency_scorer.score_view(observation, candidate),
+        )
 
     def verify(
         self,
@@ -155,18 +172,25 @@ class PerceptionSuite:
         """Category and attribute verification of a highlighted candidate."""
         attrs = tuple(attributes)
         key = (view_key(observation), *detection_key(candidate), category, attrs)
-        return self._call("verify", key,
-                          lambda: self.verifier.verify(observation, candidate, category, attrs))
+        return self._call(
+            "verify", key, lambda: self.verifier.verify(observation, candidate, category, attrs)
+        )
 
     def encode_scene(self, observation: Observation) -> SceneLogits:
         """Per-patch room-type logits."""
-        return self._call("scene_encoder", (view_key(observation),),
-                          lambda: self.scene_encoder.encode(observation))
+        return self._call(
+            "scene_encoder",
+            (view_key(observation),),
+            lambda: self.scene_encoder.encode(observation),
+        )
 
     def score_image_text(self, observation: Observation, text: str) -> float:
         """Image–text score for the value map."""
-        return self._call("image_text", (view_key(observation), text),
-                          lambda: self.image_text.score(observation, text))
+        return self._call(
+            "image_text",
+            (view_key(observation), text),
+            lambda: self.image_text.score(observation, text),
+        )
 
     def parse(self, instruction: str) -> ParsedGoal:
         """Parse an instruction."""

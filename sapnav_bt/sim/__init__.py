@@ -1,1 +1,3 @@
-"""The embedded simulator: seeded house generator, house files, renderer, discrete dynamics, episodes and geodesic distances."""
+"""The embedded simulator: seeded house generator, house files, renderer, discrete dynamics,
+episodes and geodesic distances.
+"""

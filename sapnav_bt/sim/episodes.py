@@ -131,7 +131,7 @@ def _line_of_sight(
 
     Cells of the target itself and columns lower than ``height`` do not block.
     """
-    n_samples = max(2, int(math.ceil(np.max(np.hypot(x1 - x0, y1 - y0)) / 0.025)))
+    n_samples = max(2, math.ceil(np.max(np.hypot(x1 - x0, y1 - y0)) / 0.025))
     t = np.linspace(0.0, 1.0, n_samples)[None, :]
     xs = x0[:, None] + (x1 - x0[:, None]) * t
     ys = y0[:, None] + (y1 - y0[:, None]) * t
@@ -178,7 +178,9 @@ def view_points_for(
     seen = np.zeros(xx.shape, dtype=bool)
     for tx, ty in [(obj.x, obj.y), *obj.corners()]:
         seen |= _line_of_sight(raster, xx, yy, tx, ty, max(h, 0.0), iid)
-    return [(round(float(a), 4), round(float(b), 4)) for a, b in zip(xx[seen], yy[seen], strict=True)]
+    return [
+        (round(float(a), 4), round(float(b), 4)) for a, b in zip(xx[seen], yy[seen], strict=True)
+    ]
 
 
 def _distance_to_polygon(
@@ -188,7 +190,9 @@ def _distance_to_polygon(
     n = len(poly)
     dmin = np.full(x.shape, np.inf)
     inside = np.ones(x.shape, dtype=bool)
-    area = 0.5 * float(np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1]))
+    area = 0.5 * float(
+        np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1])
+    )
     sign = 1.0 if area >= 0 else -1.0
     for i in range(n):
         ax, ay = poly[i]
@@ -443,7 +447,10 @@ def _region_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
                 if targets and len(targets) == len(ids):
                     info = {
                         "region_room_id": room.id,
-                        "region_has": {"category": spec.category, "attributes": dict(spec.attributes)},
+                        "region_has": {
+                            "category": spec.category,
+                            "attributes": dict(spec.attributes),
+                        },
                     }
                     out.append((goal, _instruction(goal, spec), targets, info))
     return out
@@ -488,8 +495,11 @@ def save_episodes(episodes: Sequence[Episode], path: str | Path) -> Path:
     if p.suffix.lower() == ".jsonl":
         p.write_text("".join(e.model_dump_json() + "\n" for e in episodes), encoding="utf-8")
     elif p.suffix.lower() == ".json":
-        data = {"format": "sapnav-episodes", "version": 1,
-                "episodes": [e.model_dump(mode="json") for e in episodes]}
+        data = {
+            "format": "sapnav-episodes",
+            "version": 1,
+            "episodes": [e.model_dump(mode="json") for e in episodes],
+        }
         p.write_text(json.dumps(data, indent=1), encoding="utf-8")
     else:
         raise EpisodeFileError("unknown extension; use .json or .jsonl", path=str(p))
@@ -519,8 +529,9 @@ def load_episodes(path: str | Path) -> list[Episode]:
             raise EpisodeFileError(f"not valid JSON: {exc}", path=str(p)) from exc
         items = data.get("episodes") if isinstance(data, dict) else data
         if not isinstance(items, list):
-            raise EpisodeFileError("expected a list of episodes or {'episodes': [...]}",
-                                   path=str(p), field="episodes")
+            raise EpisodeFileError(
+                "expected a list of episodes or {'episodes': [...]}", path=str(p), field="episodes"
+            )
         records = [(f"episodes.{i}", item) for i, item in enumerate(items)]
     else:
         raise EpisodeFileError("unknown extension; use .json or .jsonl", path=str(p))
@@ -530,11 +541,13 @@ def load_episodes(path: str | Path) -> list[Episode]:
         try:
             ep = Episode.model_validate(rec)
         except ValidationError as exc:
-            raise EpisodeFileError(f"{where}: {format_pydantic_error(exc)}", path=str(p),
-                                   field=where) from exc
+            raise EpisodeFileError(
+                f"{where}: {format_pydantic_error(exc)}", path=str(p), field=where
+            ) from exc
         if ep.episode_id in ids:
-            raise EpisodeFileError(f"{where}: duplicate episode_id {ep.episode_id!r}",
-                                   path=str(p), field=where)
+            raise EpisodeFileError(
+                f"{where}: duplicate episode_id {ep.episode_id!r}", path=str(p), field=where
+            )
         ids.add(ep.episode_id)
         out.append(ep)
     return out
@@ -548,7 +561,9 @@ def region_spec_from_text(description: str) -> RegionSpec:
     from ..core.vocabulary import load_vocabulary
 
     voc = load_vocabulary()
-    words = [w for w in description.lower().replace("-", " ").split() if w not in ("a", "an", "the")]
+    words = [
+        w for w in description.lower().replace("-", " ").split() if w not in ("a", "an", "the")
+    ]
     for n in (3, 2, 1):
         for i in range(len(words) - n, -1, -1):
             phrase = " ".join(words[i : i + n])
@@ -575,13 +590,18 @@ def episode_for_goal(
     """
     cfg = config or SapNavConfig()
     scene = _scene(house, cfg)
-    region = (region_spec_from_text(goal.region_description)
-              if goal.granularity == Granularity.REGION and goal.region_description else None)
+    region = (
+        region_spec_from_text(goal.region_description)
+        if goal.granularity == Granularity.REGION and goal.region_description
+        else None
+    )
     ids = matching_targets(house, goal, region)
     targets = scene.reachable(ids)
     if not targets:
-        raise ValueError(f"nothing in {house.name} satisfies {instruction!r} "
-                         f"({len(ids)} matching objects, none with a view point)")
+        raise ValueError(
+            f"nothing in {house.name} satisfies {instruction!r} "
+            f"({len(ids)} matching objects, none with a view point)"
+        )
     rng = np.random.default_rng(seed)
     if start is None:
         found = _start_pose(scene, targets, rng, p_other_room=0.85)

@@ -140,8 +140,12 @@ class Room(_Model):
     def bounds(self) -> Rect:
         """Bounding box of the room."""
         rs = self.rects
-        return (min(r[0] for r in rs), min(r[1] for r in rs),
-                max(r[2] for r in rs), max(r[3] for r in rs))
+        return (
+            min(r[0] for r in rs),
+            min(r[1] for r in rs),
+            max(r[2] for r in rs),
+            max(r[3] for r in rs),
+        )
 
 
 class Wall(_Model):
@@ -200,8 +204,8 @@ class HouseObject(_Model):
 
     The footprint is a ``width`` × ``depth`` rectangle (or ellipse when ``footprint_shape`` is
     ``round``) centred on ``(x, y)``; ``front_yaw`` is the direction its front faces; ``depth``
-    runs along the front direction.  ``supported_by`` names the object it stands on; ``wall_mounted``
-    objects are flush with a wall.
+    runs along the front direction.  ``supported_by`` names the object it stands on;
+    ``wall_mounted`` objects are flush with a wall.
     """
 
     id: str = Field(min_length=1)
@@ -220,7 +224,8 @@ class HouseObject(_Model):
     size: str
     shape: str
     supported_by: str | None = Field(
-        None, validation_alias=AliasChoices("supported_by", "on"),
+        None,
+        validation_alias=AliasChoices("supported_by", "on"),
         description="id of the object this one stands on",
     )
     wall_mounted: bool = False
@@ -292,8 +297,12 @@ class HouseObject(_Model):
     @property
     def attributes(self) -> dict[str, str]:
         """The discriminative attributes as a dict."""
-        return {"colour": self.colour, "material": self.material, "size": self.size,
-                "shape": self.shape}
+        return {
+            "colour": self.colour,
+            "material": self.material,
+            "size": self.size,
+            "shape": self.shape,
+        }
 
 
 class House(_Model):
@@ -334,8 +343,9 @@ class House(_Model):
                     f"objects.{i} ({o.id}): supported_by names unknown object {o.on!r}"
                 )
             if not self.room(o.room).contains(o.x, o.y):
-                raise ValueError(f"objects.{i} ({o.id}): centre ({o.x}, {o.y}) lies outside "
-                                 f"its room {o.room!r}")
+                raise ValueError(
+                    f"objects.{i} ({o.id}): centre ({o.x}, {o.y}) lies outside its room {o.room!r}"
+                )
         return self
 
     # -- lookup -------------------------------------------------------------------------
@@ -377,8 +387,12 @@ class House(_Model):
     def bounds(self) -> Rect:
         """Bounding box of all rooms."""
         bs = [r.bounds for r in self.rooms]
-        return (min(b[0] for b in bs), min(b[1] for b in bs),
-                max(b[2] for b in bs), max(b[3] for b in bs))
+        return (
+            min(b[0] for b in bs),
+            min(b[1] for b in bs),
+            max(b[2] for b in bs),
+            max(b[3] for b in bs),
+        )
 
     @property
     def floor_area_m2(self) -> float:
@@ -402,7 +416,8 @@ def _reject_boolean_keys(data: Any, source: str, where: str) -> None:
                 raise HouseFileError(
                     f"a key was read as the boolean {k} (YAML treats on/off/yes/no as booleans);"
                     " quote it, or write supported_by instead of on",
-                    path=source, field=where or "<root>",
+                    path=source,
+                    field=where or "<root>",
                 )
             _reject_boolean_keys(v, source, f"{where}.{k}" if where else str(k))
     elif isinstance(data, list):
@@ -418,8 +433,9 @@ def house_from_dict(data: Any, source: str = "<dict>") -> House:
     try:
         return House.model_validate(data)
     except ValidationError as exc:
-        raise HouseFileError(format_pydantic_error(exc), path=source,
-                             field=first_error_field(exc)) from exc
+        raise HouseFileError(
+            format_pydantic_error(exc), path=source, field=first_error_field(exc)
+        ) from exc
 
 
 def load_house(path: str | Path) -> House:

@@ -99,7 +99,9 @@ def convex_polygon_mask(
     rr, cc = np.mgrid[r0 : r1 + 1, c0 : c1 + 1]
     xs, ys = spec.cell_to_world(rr, cc)
     # signed area to get the winding, then half-plane tests
-    area = 0.5 * float(np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1]))
+    area = 0.5 * float(
+        np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1])
+    )
     sign = 1.0 if area >= 0 else -1.0
     inside = np.ones(rr.shape, dtype=bool)
     n = len(pts)
@@ -154,7 +156,7 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
     type_idx = {t: i for i, t in enumerate(voc.room_types)}
     for ri, room in enumerate(house.rooms):
         for area in room.areas:
-            for (ax0, ay0, ax1, ay1) in area.rects:
+            for ax0, ay0, ax1, ay1 in area.rects:
                 rr, cc = convex_polygon_mask(spec, [(ax0, ay0), (ax1, ay0), (ax1, ay1), (ax0, ay1)])
                 room_index[rr, cc] = ri
                 area_type[rr, cc] = type_idx[area.type]
@@ -177,8 +179,12 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
         h = wall.thickness / 2.0
         ax, ay = wall.x0 - ux * h, wall.y0 - uy * h
         bx, by = wall.x1 + ux * h, wall.y1 + uy * h
-        poly = [(ax - uy * h, ay + ux * h), (bx - uy * h, by + ux * h),
-                (bx + uy * h, by - ux * h), (ax + uy * h, ay - ux * h)]
+        poly = [
+            (ax - uy * h, ay + ux * h),
+            (bx - uy * h, by + ux * h),
+            (bx + uy * h, by - ux * h),
+            (ax + uy * h, ay - ux * h),
+        ]
         rr, cc = convex_polygon_mask(spec, poly)
         for r, c in zip(rr.tolist(), cc.tolist(), strict=True):
             stacks[(r, c)] = [(house.wall_height, iid)]
@@ -194,19 +200,47 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
         hw = door.width / 2.0
         t = 0.2  # cut deep enough to clear any wall thickness
         if door.axis == "x":
-            gap = [(door.x - hw, door.y - t), (door.x + hw, door.y - t),
-                   (door.x + hw, door.y + t), (door.x - hw, door.y + t)]
-            jambs = [[(door.x - hw - jamb, door.y - t), (door.x - hw, door.y - t),
-                      (door.x - hw, door.y + t), (door.x - hw - jamb, door.y + t)],
-                     [(door.x + hw, door.y - t), (door.x + hw + jamb, door.y - t),
-                      (door.x + hw + jamb, door.y + t), (door.x + hw, door.y + t)]]
+            gap = [
+                (door.x - hw, door.y - t),
+                (door.x + hw, door.y - t),
+                (door.x + hw, door.y + t),
+                (door.x - hw, door.y + t),
+            ]
+            jambs = [
+                [
+                    (door.x - hw - jamb, door.y - t),
+                    (door.x - hw, door.y - t),
+                    (door.x - hw, door.y + t),
+                    (door.x - hw - jamb, door.y + t),
+                ],
+                [
+                    (door.x + hw, door.y - t),
+                    (door.x + hw + jamb, door.y - t),
+                    (door.x + hw + jamb, door.y + t),
+                    (door.x + hw, door.y + t),
+                ],
+            ]
         else:
-            gap = [(door.x - t, door.y - hw), (door.x + t, door.y - hw),
-                   (door.x + t, door.y + hw), (door.x - t, door.y + hw)]
-            jambs = [[(door.x - t, door.y - hw - jamb), (door.x + t, door.y - hw - jamb),
-                      (door.x + t, door.y - hw), (door.x - t, door.y - hw)],
-                     [(door.x - t, door.y + hw), (door.x + t, door.y + hw),
-                      (door.x + t, door.y + hw + jamb), (door.x - t, door.y + hw + jamb)]]
+            gap = [
+                (door.x - t, door.y - hw),
+                (door.x + t, door.y - hw),
+                (door.x + t, door.y + hw),
+                (door.x - t, door.y + hw),
+            ]
+            jambs = [
+                [
+                    (door.x - t, door.y - hw - jamb),
+                    (door.x + t, door.y - hw - jamb),
+                    (door.x + t, door.y - hw),
+                    (door.x - t, door.y - hw),
+                ],
+                [
+                    (door.x - t, door.y + hw),
+                    (door.x + t, door.y + hw),
+                    (door.x + t, door.y + hw + jamb),
+                    (door.x - t, door.y + hw + jamb),
+                ],
+            ]
         rr, cc = convex_polygon_mask(spec, gap)
         for r, c in zip(rr.tolist(), cc.tolist(), strict=True):
             if wall_cells[r, c]:
@@ -214,7 +248,7 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
                 wall_cells[r, c] = False
                 # the doorway floor belongs to one of the joined rooms
                 if room_index[r, c] < 0:
-                    xw, yw = spec.cell_to_world(r, c)
+                    _xw, _yw = spec.cell_to_world(r, c)
                     for ri, room in enumerate(house.rooms):
                         if room.id in door.rooms:
                             room_index[r, c] = ri
@@ -267,10 +301,19 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
     floor_c = np.array([r.floor_colour for r in house.rooms], dtype=np.uint8)
     wall_c = np.array([r.wall_colour for r in house.rooms], dtype=np.uint8)
     return WorldRaster(
-        house=house, spec=spec, layer_top=layer_top, layer_id=layer_id, top=top,
-        room_index=room_index, area_type=area_type, instances=instances,
-        instance_colours=colours, room_floor_colours=floor_c, room_wall_colours=wall_c,
-        object_iid=object_iid, door_iid=door_iid,
+        house=house,
+        spec=spec,
+        layer_top=layer_top,
+        layer_id=layer_id,
+        top=top,
+        room_index=room_index,
+        area_type=area_type,
+        instances=instances,
+        instance_colours=colours,
+        room_floor_colours=floor_c,
+        room_wall_colours=wall_c,
+        object_iid=object_iid,
+        door_iid=door_iid,
     )
 
 

@@ -25,8 +25,19 @@ from .builders import build_tree
 log = logging.getLogger(__name__)
 
 RUNNER_KEYS = (
-    "observation", "step", "instruction", "goal", "config", "action", "perception", "world",
-    "candidate", "accepted", "frontier", "stop_reason", "events",
+    "observation",
+    "step",
+    "instruction",
+    "goal",
+    "config",
+    "action",
+    "perception",
+    "world",
+    "candidate",
+    "accepted",
+    "frontier",
+    "stop_reason",
+    "events",
 )
 
 
@@ -57,8 +68,10 @@ class NavAgent:
         self.perception = perception
         self.intrinsics = intrinsics
         self.camera_height = camera_height or self.config.camera.height_m
-        self.depth_range = depth_range or (self.config.camera.min_depth,
-                                           self.config.camera.max_depth)
+        self.depth_range = depth_range or (
+            self.config.camera.min_depth,
+            self.config.camera.max_depth,
+        )
         self.namespace = new_namespace()
         self._bb = TypedClient("runner", self.namespace, reads=RUNNER_KEYS, writes=RUNNER_KEYS)
         self._tree_factory = tree_factory
@@ -74,12 +87,16 @@ class NavAgent:
         self.perception.reset_episode()
         goal = self.perception.parse(instruction)
         self.goal = goal
-        self.root = (self._tree_factory(goal) if self._tree_factory
-                     else build_tree(self.tree_name, goal.granularity, self.config))
+        self.root = (
+            self._tree_factory(goal)
+            if self._tree_factory
+            else build_tree(self.tree_name, goal.granularity, self.config)
+        )
         for node in self.root.iterate():
             node.setup(namespace=self.namespace)
-        self.world = WorldModel(self.config, self.intrinsics, self.camera_height,
-                                self.depth_range, first.pose)
+        self.world = WorldModel(
+            self.config, self.intrinsics, self.camera_height, self.depth_range, first.pose
+        )
         for key in ("candidate", "accepted", "frontier", "stop_reason", "action"):
             self._bb.set(key, None)
         self._bb.set("events", [])
@@ -89,8 +106,13 @@ class NavAgent:
         self._bb.set("perception", self.perception)
         self._bb.set("world", self.world)
         self.step = 0
-        log.info("agent %s: tree %s for %s goal %r", self.namespace, self.tree_name,
-                 goal.granularity.value, goal.category)
+        log.info(
+            "agent %s: tree %s for %s goal %r",
+            self.namespace,
+            self.tree_name,
+            goal.granularity.value,
+            goal.category,
+        )
         return goal
 
     def act(self, observation: Observation) -> Action:

@@ -40,8 +40,9 @@ def tree_description(name: str) -> str:
     return _TREES[name][1]
 
 
-def build_tree(name: str, granularity: Granularity | str, config: SapNavConfig | None = None
-               ) -> Behaviour:
+def build_tree(
+    name: str, granularity: Granularity | str, config: SapNavConfig | None = None
+) -> Behaviour:
     """A fresh tree ``name`` for ``granularity``."""
     if name not in _TREES:
         raise TreeError(f"unknown tree {name!r}; choose from {', '.join(tree_names())}")

@@ -20,14 +20,19 @@ from ..trees.agent import NavAgent
 U8 = npt.NDArray[np.uint8]
 
 
-def draw_episode(env: SimEnv, agent: NavAgent | None, episode: Episode,
-                 scale_px_per_m: float = 40.0) -> U8:
+def draw_episode(
+    env: SimEnv, agent: NavAgent | None, episode: Episode, scale_px_per_m: float = 40.0
+) -> U8:
     """The episode's top-down picture (RGB uint8)."""
     raster = env.raster
     traj = [(p.x, p.y) for p in env.trajectory]
     img = draw_topdown(
-        raster, scale_px_per_m=scale_px_per_m, agent=env.pose, trajectory=traj,
-        view_points=list(episode.view_points), highlight_ids=set(episode.target_ids),
+        raster,
+        scale_px_per_m=scale_px_per_m,
+        agent=env.pose,
+        trajectory=traj,
+        view_points=list(episode.view_points),
+        highlight_ids=set(episode.target_ids),
     )
     x0, _, _, y1 = raster.spec.extent
     k = scale_px_per_m
@@ -40,38 +45,57 @@ def draw_episode(env: SimEnv, agent: NavAgent | None, episode: Episode,
         spec = world.maps.spec
         explored = world.maps["explored"]
         obstacle = world.maps["obstacle"]
-        rr, cc = np.nonzero(explored | obstacle)
-        if rr.size:
-            xs, ys = spec.cell_to_world(rr, cc)
-            u = np.round((xs - x0) * k).astype(np.int64)
-            v = np.round((y1 - ys) * k).astype(np.int64) + _TITLE_PX
-            ok = (u >= 0) & (u < img.shape[1]) & (v >= _TITLE_PX) & (v < img.shape[0])
-            overlay = img.copy()
-            obs_cells = obstacle[rr, cc]
-            colour = np.where(obs_cells[:, None], [[90, 40, 40]], [[120, 200, 255]])
-            r = max(1, int(round(spec.resolution * k / 2)))
-            for (uu, vv, col) in zip(u[ok][::1], v[ok][::1], colour[ok], strict=True):
-                cv2.rectangle(overlay, (int(uu) - r, int(vv) - r), (int(uu) + r, int(vv) + r),
-                              tuple(int(c) for c in col), -1)
-            img = cv2.addWeighted(overlay, 0.35, img, 0.65, 0.0)
+        h, w = img.shape[0] - _TITLE_PX, img.shape[1]
+        vv, uu = np.mgrid[0:h, 0:w]
+        wx = x0 + (uu + 0.5) / k
+        wy = y1 - (vv + 0.5) / k
+        rr, cc = spec.world_to_cell(wx, wy)
+        inside = spec.contains(rr, cc)
+        rr = np.clip(rr, 0, spec.rows - 1)
+        cc = np.clip(cc, 0, spec.cols - 1)
+        seen = inside & explored[rr, cc]
+        hit = inside & obstacle[rr, cc]
+        body = img[_TITLE_PX:].astype(np.float32)
+        tint = np.zeros_like(body)
+        tint[seen] = (120, 200, 255)
+        tint[hit] = (90, 40, 40)
+        mask = (seen | hit)[:, :, None]
+        body = np.where(mask, 0.65 * body + 0.35 * tint, body)
+        img[_TITLE_PX:] = body.astype(np.uint8)
         current = agent.blackboard_value("accepted") if agent is not None else None
         if current is None and agent is not None:
             current = agent.blackboard_value("candidate")
         for cand in world.objects.candidates():
             c = px(*cand.centre)
             black = world.is_blacklisted(cand.id)
-            colour = (150, 150, 150) if black else (255, 140, 0)
-            cv2.circle(img, c, 6, colour, 2, cv2.LINE_AA)
+            ring = (150, 150, 150) if black else (255, 140, 0)
+            cv2.circle(img, c, 6, ring, 2, cv2.LINE_AA)
             if black:
-                cv2.line(img, (c[0] - 5, c[1] - 5), (c[0] + 5, c[1] + 5), colour, 2)
+                cv2.line(img, (c[0] - 5, c[1] - 5), (c[0] + 5, c[1] + 5), ring, 2)
             if cand.id == current:
                 cv2.circle(img, c, 10, (255, 0, 0), 2, cv2.LINE_AA)
-            cv2.putText(img, f"{cand.id}:{cand.label}", (c[0] + 8, c[1] - 6),
-                        cv2.FONT_HERSHEY_SIMPLEX, 0.32, (20, 20, 20), 1, cv2.LINE_AA)
+            cv2.putText(
+                img,
+                f"{cand.id}:{cand.label}",
+                (c[0] + 8, c[1] - 6),
+                cv2.FONT_HERSHEY_SIMPLEX,
+                0.32,
+                (20, 20, 20),
+                1,
+                cv2.LINE_AA,
+            )
     end = px(env.pose.x, env.pose.y)
     cv2.drawMarker(img, end, (200, 0, 0), cv2.MARKER_TILTED_CROSS, 14, 2)
     band = np.full((20, img.shape[1], 3), 255, dtype=np.uint8)
-    cv2.putText(band, f"{episode.instruction}  [{episode.granularity.value}]", (6, 14),
-                cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(
+        band,
+        f"{episode.instruction}  [{episode.granularity.value}]",
+        (6, 14),
+        cv2.FONT_HERSHEY_SIMPLEX,
+        0.42,
+        (0, 0, 0),
+        1,
+        cv2.LINE_AA,
+    )
     out: U8 = np.vstack([band, img])
     return out

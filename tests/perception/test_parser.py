@@ -90,7 +90,7 @@ def test_templates_and_free_forms(text: str, goal: Goal | None) -> None:
 
 
 def test_unparseable_text_names_nearest_entries() -> None:
-    with pytest.raises(InputError, match="nearest vocabulary entries: .*sofa"):
+    with pytest.raises(InputError, match=r"nearest vocabulary entries: .*sofa"):
         P.parse("find the sofaa")
     with pytest.raises(InputError, match="empty"):
         P.parse("   ")

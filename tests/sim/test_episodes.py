@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from sapnav_bt.core import EpisodeFileError, Episode, Granularity
+from sapnav_bt.core import Episode, EpisodeFileError, Granularity
 from sapnav_bt.core.config import SapNavConfig
 from sapnav_bt.perception.parser import RuleBasedParser
 from sapnav_bt.sim.episodes import (
@@ -62,12 +62,11 @@ def test_level_conditions_hold() -> None:
             assert len(types) >= 2, "the category must also exist in rooms of other types"
         elif ep.granularity == Granularity.REGION:
             room_id = ep.info["region_room_id"]
-            siblings = [
-                r for r in house.rooms if ep.goal.room_type in r.types and r.id != room_id
-            ]
+            siblings = [r for r in house.rooms if ep.goal.room_type in r.types and r.id != room_id]
             assert any(
                 o.room == s.id and object_room_type(house, o) == ep.goal.room_type
-                for s in siblings for o in objs
+                for s in siblings
+                for o in objs
             ), "a sibling room of the same type must hold the category"
             assert all(house.object(t).room == room_id for t in ep.target_ids)
         elif ep.granularity == Granularity.INSTANCE:
@@ -90,10 +89,13 @@ def test_starts_view_points_and_distances() -> None:
         for vx, vy in ep.view_points:
             assert nav.is_navigable(vx, vy)
             near = min(
-                float(_distance_to_polygon(
-                    np.array([vx]), np.array([vy]),
-                    np.asarray(house.object(t).footprint_polygon()),
-                )[0])
+                float(
+                    _distance_to_polygon(
+                        np.array([vx]),
+                        np.array([vy]),
+                        np.asarray(house.object(t).footprint_polygon()),
+                    )[0]
+                )
                 for t in ep.target_ids
             )
             assert near <= 1.0 + 1e-6

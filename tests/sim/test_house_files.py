@@ -48,12 +48,32 @@ def small_house() -> House:
         doors=[Door(id="d0", x=4, y=1.5, axis="y", rooms=("r0", "r1"))],
         objects=[
             HouseObject(
-                id="bed0", category="bed", room="r0", x=1.2, y=1.5, width=1.6, depth=2.0,
-                top=0.55, colour="white", material="fabric", size="large", shape="rectangular",
+                id="bed0",
+                category="bed",
+                room="r0",
+                x=1.2,
+                y=1.5,
+                width=1.6,
+                depth=2.0,
+                top=0.55,
+                colour="white",
+                material="fabric",
+                size="large",
+                shape="rectangular",
             ),
             HouseObject(
-                id="sofa0", category="couch", room="r1", x=5.5, y=0.6, width=2.0, depth=0.9,
-                front_yaw=1.5708, top=0.8, colour="blue", material="fabric", size="large",
+                id="sofa0",
+                category="couch",
+                room="r1",
+                x=5.5,
+                y=0.6,
+                width=2.0,
+                depth=0.9,
+                front_yaw=1.5708,
+                top=0.8,
+                colour="blue",
+                material="fabric",
+                size="large",
                 shape="rectangular",
             ),
         ],
@@ -138,22 +158,54 @@ def test_raster_paints_walls_doors_objects_and_stacks() -> None:
     h = small_house().model_copy(deep=True)
     h.objects.append(
         HouseObject(
-            id="ns", category="nightstand", room="r0", x=3.5, y=2.6, width=0.4, depth=0.4,
-            top=0.55, colour="brown", material="wood", size="small", shape="square",
+            id="ns",
+            category="nightstand",
+            room="r0",
+            x=3.5,
+            y=2.6,
+            width=0.4,
+            depth=0.4,
+            top=0.55,
+            colour="brown",
+            material="wood",
+            size="small",
+            shape="square",
         )
     )
     h.objects.append(
         HouseObject(
-            id="lamp", category="lamp", room="r0", x=3.5, y=2.6, width=0.2, depth=0.2,
-            bottom=0.55, top=1.0, supported_by="ns", colour="yellow", material="metal", size="small",
+            id="lamp",
+            category="lamp",
+            room="r0",
+            x=3.5,
+            y=2.6,
+            width=0.2,
+            depth=0.2,
+            bottom=0.55,
+            top=1.0,
+            supported_by="ns",
+            colour="yellow",
+            material="metal",
+            size="small",
             shape="tall",
         )
     )
     h.objects.append(
         HouseObject(
-            id="pic", category="picture", room="r0", x=2.0, y=2.96, width=0.8, depth=0.1,
-            bottom=1.2, top=1.7, wall_mounted=True, colour="red", material="wood",
-            size="medium", shape="rectangular",
+            id="pic",
+            category="picture",
+            room="r0",
+            x=2.0,
+            y=2.96,
+            width=0.8,
+            depth=0.1,
+            bottom=1.2,
+            top=1.7,
+            wall_mounted=True,
+            colour="red",
+            material="wood",
+            size="medium",
+            shape="rectangular",
         )
     )
     h = House.model_validate(h.model_dump())
