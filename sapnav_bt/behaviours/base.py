@@ -41,8 +41,13 @@ class SapNavBehaviour(py_trees.behaviour.Behaviour):
         writes = set(self.WRITES)
         if self.ACTS:
             writes.add("action")
+        bases = [c.__name__ for c in type(self).__mro__[1:] if issubclass(c, SapNavBehaviour)]
         self._bb = TypedClient(
-            owner=type(self).__name__, namespace=str(namespace), reads=self.READS, writes=writes
+            owner=type(self).__name__,
+            namespace=str(namespace),
+            reads=self.READS,
+            writes=writes,
+            aliases=bases,
         )
 
     @property

@@ -92,13 +92,24 @@ class Schema:
                 f"unknown blackboard key {key!r}; known keys: {', '.join(sorted(self.keys))}"
             ) from None
 
-    def check_access(self, owner: str, reads: Iterable[str], writes: Iterable[str]) -> None:
-        """Fail when ``owner`` declares keys the schema does not know or does not allow."""
+    def check_access(
+        self,
+        owner: str,
+        reads: Iterable[str],
+        writes: Iterable[str],
+        aliases: Iterable[str] = (),
+    ) -> None:
+        """Fail when ``owner`` declares keys the schema does not know or does not allow.
+
+        ``aliases`` are other names the owner writes as (a leaf subclass inherits the
+        permissions of the leaf classes it derives from).
+        """
+        names = {owner, *aliases}
         for k in reads:
             self.spec(k)
         for k in writes:
             spec = self.spec(k)
-            if "*" not in spec.writers and owner not in spec.writers:
+            if "*" not in spec.writers and not names & set(spec.writers):
                 raise TreeError(
                     f"{owner} may not write blackboard key {k!r}; its writers are "
                     f"{', '.join(spec.writers)} (extend with SCHEMA.allow_writer)"
@@ -129,13 +140,14 @@ class TypedClient:
         reads: Iterable[str] = (),
         writes: Iterable[str] = (),
         schema: Schema | None = None,
+        aliases: Iterable[str] = (),
     ) -> None:
         self.schema = schema or SCHEMA
         self.owner = owner
         self.namespace = namespace
         self.reads = frozenset(reads)
         self.writes = frozenset(writes)
-        self.schema.check_access(owner, self.reads, self.writes)
+        self.schema.check_access(owner, self.reads, self.writes, aliases)
         self._client = py_trees.blackboard.Client(name=owner, namespace=namespace)
         for k in self.reads - self.writes:
             self._client.register_key(key=k, access=Access.READ)

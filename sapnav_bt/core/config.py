@@ -124,7 +124,11 @@ class PlannerConfig(_Section):
         15.0, gt=0.0, description="turn when the next waypoint is off by more than this"
     )
     lookahead: float = Field(0.5, gt=0.0, description="waypoint look-ahead on the path (m)")
-    replan_every: int = Field(1, ge=1, description="replan every n steps")
+    replan_every: int = Field(
+        4,
+        ge=1,
+        description="reuse a goal's cost field for n steps (always replan after a collision)",
+    )
     stuck_window: int = Field(12, ge=2, description="steps considered for stuck detection")
     stuck_min_progress: float = Field(
         0.2, ge=0.0, description="less net motion than this (m) over the window = stuck"

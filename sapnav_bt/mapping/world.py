@@ -92,6 +92,11 @@ class WorldModel:
         self.frontier_tracker = FrontierTracker()
         self._blacklist = Blacklist()
         self.version = 0
+        self.plan_version = 0
+        self._plan_bumped_at = 0
+        self._last_pose: Pose | None = None
+        self._last_action: Action | None = None
+        self.collisions_seen = 0
         self.step = 0
         self.last_update: UpdateInfo | None = None
         self.last_path: Path | None = None
@@ -108,6 +113,19 @@ class WorldModel:
         self.last_update = info
         self.version += 1
         self.step = obs.step
+        blocked = (
+            self._last_action == Action.MOVE_FORWARD
+            and self._last_pose is not None
+            and math.hypot(obs.pose.x - self._last_pose.x, obs.pose.y - self._last_pose.y) < 1e-3
+        )
+        if blocked:
+            self.collisions_seen += 1
+        every = self.config.mapping.planner.replan_every
+        if blocked or info.grew or obs.step - self._plan_bumped_at >= every:
+            self.plan_version += 1
+            self._plan_bumped_at = obs.step
+        self._last_pose = obs.pose
+        self._last_action = None
         self._frontiers = None
         self.timings.phases = dict(info.timings_ms)
         return info
@@ -184,14 +202,20 @@ class WorldModel:
             return None
         if self.controller.is_stuck():
             action = self.controller.recovery_action()
-            self.controller.observe(pose, action)
-            return action
-        path = self.plan(pose, goals, tolerance)
-        if path.length_m <= tolerance or len(path.waypoints) < 2:
-            return None
-        action = self.controller.next_action(pose, path)
-        self.controller.observe(pose, action)
+        else:
+            path = self.plan(pose, goals, tolerance)
+            if path.length_m <= tolerance or len(path.waypoints) < 2:
+                return None
+            action = self.controller.next_action(pose, path)
         return action
+
+    def note_action(self, pose: Pose, action: Action) -> None:
+        """Record the action taken this step (the agent calls it after every tick).
+
+        Feeds the controller's stuck detection and the collision check of the next update.
+        """
+        self.controller.observe(pose, action)
+        self._last_action = action
 
     def face(self, pose: Pose, target: tuple[float, float]) -> Action | None:
         """A turn toward ``target``, or ``None`` when already facing it."""

@@ -129,6 +129,8 @@ class NavAgent:
                 f"tick {observation.step} of tree {self.tree_name!r} produced no action "
                 f"(root status {self.root.status.name}); every tick must emit exactly one"
             )
+        assert self.world is not None
+        self.world.note_action(observation.pose, Action(action))
         record = TickRecord(observation.step, action, self.statuses())
         for cb in self.tick_listeners:
             cb(self, record)
