@@ -43,7 +43,7 @@ class Approach(SapNavBehaviour):
             self.event(f"candidate {cid}: no navigable approach point")
             return Status.FAILURE
         try:
-            action = world.step_toward(obs.pose, goals, tolerance=0.1)
+            action = world.step_toward(obs.pose, goals, tolerance=0.1, goal_key=("approach", cid))
         except PlanningError as exc:
             world.blacklist(cid, f"unreachable: {exc}")
             self.event(f"candidate {cid} unreachable")

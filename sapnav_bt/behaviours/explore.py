@@ -61,7 +61,12 @@ class Explore(SapNavBehaviour):
                 self.feedback_message = "no frontier left"
                 return Status.FAILURE
             try:
-                action = world.step_toward(obs.pose, [frontier.waypoint], tolerance=0.25)
+                action = world.step_toward(
+                    obs.pose,
+                    [frontier.waypoint],
+                    tolerance=0.25,
+                    goal_key=("frontier", frontier.id),
+                )
             except PlanningError as exc:
                 self._unreachable.add(frontier.id)
                 self.event(f"frontier {frontier.id} unreachable: {exc}")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -103,6 +103,7 @@ class WorldModel:
         self.last_detections: list[Detection] = []
         self.timings = StepTimings()
         self._frontiers: list[Frontier] | None = None
+        self._goal_memo: dict[Hashable, tuple[int, list[tuple[float, float]]]] = {}
         self._visited_frontiers: list[tuple[float, float]] = []
 
     # -- per-step updates --------------------------------------------------------------
@@ -183,19 +184,33 @@ class WorldModel:
             (start.x, start.y),
             list(goals),
             goal_tolerance=tolerance,
-            map_version=self.version,
+            map_version=self.plan_version,
         )
         self.last_path = path
         return path
 
     def step_toward(
-        self, pose: Pose, goals: Sequence[tuple[float, float]], tolerance: float = 0.25
+        self,
+        pose: Pose,
+        goals: Sequence[tuple[float, float]],
+        tolerance: float = 0.25,
+        goal_key: Hashable | None = None,
     ) -> Action | None:
         """One action along a path to the nearest goal, or ``None`` when within tolerance.
 
-        Runs stuck detection: when the last steps made no progress, the controller's
-        recovery action is returned instead.
+        ``goal_key`` names the target ("frontier 3", "candidate 7"): while the key and the
+        plan version stay the same, the goals of the first call are reused, so the planner's
+        cost field is too (a frontier's midpoint drifts a little every step as the map
+        grows; replanning for each drift would cost a fast-marching pass per step). Runs
+        stuck detection: when the last steps made no progress, the controller's recovery
+        action is returned instead.
         """
+        if goal_key is not None:
+            memo = self._goal_memo.get(goal_key)
+            if memo is not None and memo[0] == self.plan_version:
+                goals = memo[1]
+            else:
+                self._goal_memo = {goal_key: (self.plan_version, list(goals))}
         if not goals:
             raise PlanningError("no goal to plan to")
         if min(math.hypot(pose.x - gx, pose.y - gy) for gx, gy in goals) <= tolerance:

@@ -52,11 +52,16 @@ QUERY_TYPES = (
 
 
 def view_key(observation: Observation) -> str:
-    """A digest identifying a view: its image bytes and pose."""
+    """A digest identifying a view: its step, pose and a strided sample of its pixels.
+
+    Hashing every byte of a 640×480 frame costs about 1 ms; an 8-pixel stride plus the
+    step and pose identifies a view just as well within an episode at a fiftieth of that.
+    """
     h = hashlib.blake2b(digest_size=16)
-    h.update(np.ascontiguousarray(observation.rgb).data)
+    h.update(np.ascontiguousarray(observation.rgb[::8, ::8]).data)
+    h.update(np.ascontiguousarray(observation.depth[::8, ::8]).data)
     p = observation.pose
-    h.update(f"{p.x:.4f},{p.y:.4f},{p.yaw:.4f}".encode())
+    h.update(f"{observation.step}:{p.x:.4f},{p.y:.4f},{p.yaw:.4f}".encode())
     return h.hexdigest()
 
 

@@ -51,7 +51,7 @@ class FakeObjects:
 class FakeWorld:
     objects: FakeObjects = field(default_factory=FakeObjects)
     frontiers: list[Frontier] = field(default_factory=list)
-    plan_actions: list[Action | None | Exception] = field(default_factory=list)
+    plan_actions: list[Action | Exception | None] = field(default_factory=list)
     face_actions: list[Action | None] = field(default_factory=list)
     approach: list[tuple[float, float]] = field(default_factory=lambda: [(1.2, 0.0)])
     blacklisted: dict[int, str] = field(default_factory=dict)
@@ -72,7 +72,9 @@ class FakeWorld:
         pool = [f for f in self.frontiers if f.id not in set(exclude)]
         return pool[0] if pool else None
 
-    def step_toward(self, pose: Any, goals: Any, tolerance: float = 0.25) -> Action | None:
+    def step_toward(
+        self, pose: Any, goals: Any, tolerance: float = 0.25, goal_key: Any = None
+    ) -> Action | None:
         nxt = self.plan_actions.pop(0) if self.plan_actions else None
         if isinstance(nxt, Exception):
             raise nxt

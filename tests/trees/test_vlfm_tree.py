@@ -16,8 +16,9 @@ CFG = SapNavConfig.from_dict({"camera": {"width": 320, "height": 240}})
 
 
 def _scene_episode(seed: int, index: int):  # type: ignore[no-untyped-def]
-    eps = generate_episodes(generate_house(seed), 3, seed=seed, config=CFG,
-                            levels=(Granularity.SCENE,))
+    eps = generate_episodes(
+        generate_house(seed), 3, seed=seed, config=CFG, levels=(Granularity.SCENE,)
+    )
     return eps[index]
 
 
@@ -53,6 +54,11 @@ def test_vlfm_fails_cleanly_on_an_impossible_episode() -> None:
         r = run_episode(env, agent, ep)
     assert not r.success
     assert r.error is None
-    assert r.failure_cause in {"step_budget", "stuck", "never_saw_target",
-                               "accepted_wrong_object", "stopped_away_from_target"}
+    assert r.failure_cause in {
+        "step_budget",
+        "stuck",
+        "never_saw_target",
+        "accepted_wrong_object",
+        "stopped_away_from_target",
+    }
     assert r.steps <= 200
