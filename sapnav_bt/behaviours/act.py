@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 from py_trees.common import Status
 
 from ..core.errors import PlanningError
@@ -17,8 +19,8 @@ class Approach(SapNavBehaviour):
     FAILURE when the candidate is gone or unreachable (it is then blacklisted).
     """
 
-    READS = ("observation", "world", "config", "candidate", "accepted")
-    WRITES = ("stop_reason", "events")
+    READS: ClassVar[tuple[str, ...]] = ("observation", "world", "config", "candidate", "accepted")
+    WRITES: ClassVar[tuple[str, ...]] = ("stop_reason", "events")
     ACTS = True
 
     def __init__(self, name: str | None = None, key: str = "candidate") -> None:

@@ -12,8 +12,8 @@ from .base import SapNavBehaviour
 class InitialPanorama(SapNavBehaviour):
     """Turn in place ``turns`` times (12 × 30° = a full circle); RUNNING while turning."""
 
-    READS = ("world",)
-    WRITES = ("events",)
+    READS = ("world", "observation", "panorama")
+    WRITES = ("events", "panorama")
     ACTS = True
 
     def __init__(self, name: str | None = None, turns: int = 12) -> None:
@@ -27,6 +27,11 @@ class InitialPanorama(SapNavBehaviour):
 
     def update(self) -> Status:
         """One turn, or SUCCESS when the circle is complete."""
+        frames = list(self.bb.get("panorama") or [])
+        obs = self.bb.get("observation")
+        if obs is not None and len(frames) <= self._done:
+            frames.append(obs)  # the frame seen before this turn (v0 of the start room)
+            self.bb.set("panorama", frames)
         if self._done >= self.turns:
             return Status.SUCCESS
         self._done += 1

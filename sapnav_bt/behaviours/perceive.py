@@ -29,7 +29,7 @@ def goal_text(goal: Goal) -> str:
 class Perceive(SapNavBehaviour):
     """Update maps, value map and object map; always SUCCESS (fails only on bad input)."""
 
-    READS = ("observation", "goal", "world", "perception", "config")
+    READS = ("observation", "goal", "world", "perception", "config", "qssr")
     WRITES = ("events",)
 
     def __init__(self, name: str | None = None, detect_queries: tuple[str, ...] = ()) -> None:
@@ -46,9 +46,14 @@ class Perceive(SapNavBehaviour):
         world.update(obs)
         prompt = config.mapping.values.prompt.format(target=goal_text(goal))
         world.update_value(perception.score_image_text(obs, prompt), obs)
-        queries = (goal.category, *self.detect_queries)
+        qssr = self.bb.get("qssr")
+        extra = ("door",) if qssr is not None and qssr.variant.segmentation else ()
+        queries = tuple(dict.fromkeys((goal.category, *self.detect_queries, *extra)))
         detections = perception.detect(obs, queries)
-        touched = world.add_detections(detections, obs)
+        keep = [d for d in detections if d.label != "door" or goal.category == "door"]
+        touched = world.add_detections(keep, obs)
+        if qssr is not None:
+            qssr.update(obs, detections, perception)
         self.feedback_message = (
             f"{len(detections)} detections, {len(world.objects.candidates())} candidates"
             + (f", touched {touched}" if touched else "")

@@ -77,7 +77,7 @@ def _register() -> None:
             "accepted",
             "int | None",
             "id of the accepted target candidate",
-            writers=("DetectCandidate", "Verify", "runner"),
+            writers=("Verify", "AcceptCandidate", "GoToAccepted", "runner"),
             types=(int,),
         ),
         KeySpec(
@@ -93,6 +93,30 @@ def _register() -> None:
             "why the agent called STOP",
             writers=("Approach", "GoToAccepted", "StepBudget", "GiveUp", "StopNow", "runner"),
             types=(str,),
+        ),
+        KeySpec(
+            "panorama",
+            "list[Observation]",
+            "frames of the initial panorama (the start room's snapshot v0)",
+            writers=("InitialPanorama", "runner"),
+            types=(list,),
+        ),
+        KeySpec(
+            "qssr", "QSSR", "the QSSR service (None in trees without QSSR)", writers=("runner",)
+        ),
+        KeySpec("avv", "AVV", "the AVV service (None in trees without AVV)", writers=("runner",)),
+        KeySpec(
+            "verify_with",
+            "VerificationView | None",
+            "the view the current candidate is to be verified with",
+            writers=("SufficiencyCheck", "RepositionRetry", "runner"),
+        ),
+        KeySpec(
+            "pending_query",
+            "int | None",
+            "candidate whose room is not known yet (go closer to find out)",
+            writers=("SpatialQuery", "GoToCandidateRoom", "runner"),
+            types=(int,),
         ),
         KeySpec(
             "events",

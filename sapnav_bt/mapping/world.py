@@ -101,6 +101,7 @@ class WorldModel:
         self.last_update: UpdateInfo | None = None
         self.last_path: Path | None = None
         self.last_detections: list[Detection] = []
+        self.current_detections: dict[int, Detection] = {}
         self.timings = StepTimings()
         self._frontiers: list[Frontier] | None = None
         self._goal_memo: dict[Hashable, tuple[int, list[tuple[float, float]]]] = {}
@@ -136,11 +137,23 @@ class WorldModel:
         self.values.update(score, obs.depth, obs.pose)
 
     def add_detections(self, detections: Sequence[Detection], obs: Observation) -> list[int]:
-        """Fuse detections into object candidates; returns the ids touched."""
+        """Fuse detections into object candidates; returns the ids touched.
+
+        Also remembers which candidate each detection of this step became
+        (:attr:`current_detections`), so AVV can score the candidate in the current view.
+        """
         self.last_detections = list(detections)
-        if not detections:
-            return []
-        return self._objects.add(detections, obs.depth, obs.pose, obs.step, obs)
+        self.current_detections = {}
+        touched: list[int] = []
+        for det in detections:
+            ids = self._objects.add([det], obs.depth, obs.pose, obs.step, obs)
+            for cid in ids:
+                prev = self.current_detections.get(cid)
+                if prev is None or det.score > prev.score:
+                    self.current_detections[cid] = det
+                if cid not in touched:
+                    touched.append(cid)
+        return touched
 
     # -- frontiers ---------------------------------------------------------------------
     def frontiers(self) -> list[Frontier]:

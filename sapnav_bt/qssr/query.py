@@ -21,10 +21,12 @@ candidate id, so asking again about the same candidate costs no model call.
 from __future__ import annotations
 
 import logging
+import math
 from collections.abc import Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal, Protocol
 
+import cv2
 import numpy as np
 import numpy.typing as npt
 
@@ -136,15 +138,37 @@ class SpatialQuery:
         self._verdicts: dict[tuple[Hashable, ...], QueryVerdict] = {}
 
     # -- rooms ---------------------------------------------------------------------------
-    def room_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> int:
-        """The room holding most of the footprint's cells (−1: none, or no segmentation)."""
+    def room_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike, ring_m: float = 0.6) -> int:
+        """The room holding most of the footprint's cells (−1: none, or no segmentation).
+
+        An object's own cells are obstacles, so rooms (which partition free space) rarely
+        cover them: when none of the footprint is labelled, the room that labels most cells
+        of the nearest ring around it (growing up to ``ring_m``) is the object's room.
+        """
         if self.maps is None or ROOM_ID_LAYER not in self.maps:
             return -1
         r = np.asarray(rows, dtype=np.int64).ravel()
         c = np.asarray(cols, dtype=np.int64).ravel()
         inside = self.maps.spec.contains(r, c)
-        ids = self.maps[ROOM_ID_LAYER][r[inside], c[inside]].astype(np.int64)
+        r, c = r[inside], c[inside]
+        layer = self.maps[ROOM_ID_LAYER]
+        ids = layer[r, c].astype(np.int64)
         ids = ids[ids >= 0]
+        if ids.size == 0 and r.size:
+            spec = self.maps.spec
+            max_ring = max(1, math.ceil(ring_m / spec.resolution))
+            pad = max_ring + 1
+            r0, r1 = max(int(r.min()) - pad, 0), min(int(r.max()) + pad + 1, spec.rows)
+            c0, c1 = max(int(c.min()) - pad, 0), min(int(c.max()) + pad + 1, spec.cols)
+            sub = layer[r0:r1, c0:c1]
+            fp = np.zeros(sub.shape, dtype=np.uint8)
+            fp[r - r0, c - c0] = 1
+            for ring in range(2, max_ring + 1, 2):
+                grown = cv2.dilate(fp, np.ones((2 * ring + 1, 2 * ring + 1), np.uint8)) > 0
+                ids = sub[grown].astype(np.int64)
+                ids = ids[ids >= 0]
+                if ids.size:
+                    break
         if ids.size == 0:
             return -1
         values, counts = np.unique(ids, return_counts=True)

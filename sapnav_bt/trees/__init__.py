@@ -1,6 +1,21 @@
 """Tree builders per granularity, the VLFM-style baseline, the paper's ablations, and
 declarative tree files."""
 
-from .builders import build_tree, register_tree, tree_description, tree_names
+from . import sapnav as _sapnav  # noqa: F401  (registers the SAP-Nav trees)
+from .builders import (
+    ServiceSpec,
+    build_tree,
+    register_tree,
+    tree_description,
+    tree_names,
+    tree_services,
+)
 
-__all__ = ["build_tree", "register_tree", "tree_description", "tree_names"]
+__all__ = [
+    "ServiceSpec",
+    "build_tree",
+    "register_tree",
+    "tree_description",
+    "tree_names",
+    "tree_services",
+]

@@ -14,31 +14,17 @@ from dataclasses import dataclass, field
 import py_trees
 from py_trees.behaviour import Behaviour
 
-from ..blackboard import TypedClient, clear_namespace, new_namespace
+from ..avv.service import AVV, vfov_of
+from ..blackboard import SCHEMA, TypedClient, clear_namespace, new_namespace
 from ..core.config import SapNavConfig
 from ..core.errors import TreeError
 from ..core.types import Action, Goal, Intrinsics, Observation
 from ..mapping.world import WorldModel
 from ..perception.suite import PerceptionSuite
-from .builders import build_tree
+from ..qssr.service import QSSR
+from .builders import ServiceSpec, build_tree, tree_services
 
 log = logging.getLogger(__name__)
-
-RUNNER_KEYS = (
-    "observation",
-    "step",
-    "instruction",
-    "goal",
-    "config",
-    "action",
-    "perception",
-    "world",
-    "candidate",
-    "accepted",
-    "frontier",
-    "stop_reason",
-    "events",
-)
 
 
 @dataclass
@@ -62,6 +48,7 @@ class NavAgent:
         camera_height: float | None = None,
         depth_range: tuple[float, float] | None = None,
         tree_factory: Callable[[Goal], Behaviour] | None = None,
+        services: ServiceSpec | None = None,
     ) -> None:
         self.tree_name = tree
         self.config = config or SapNavConfig()
@@ -73,8 +60,12 @@ class NavAgent:
             self.config.camera.max_depth,
         )
         self.namespace = new_namespace()
-        self._bb = TypedClient("runner", self.namespace, reads=RUNNER_KEYS, writes=RUNNER_KEYS)
+        keys = [k for k, spec in SCHEMA.keys.items() if {"runner", "*"} & set(spec.writers)]
+        self._bb = TypedClient("runner", self.namespace, reads=keys, writes=keys)
         self._tree_factory = tree_factory
+        self.services = services or ServiceSpec()
+        self.qssr: QSSR | None = None
+        self.avv: AVV | None = None
         self.root: Behaviour | None = None
         self.world: WorldModel | None = None
         self.goal: Goal | None = None
@@ -97,9 +88,42 @@ class NavAgent:
         self.world = WorldModel(
             self.config, self.intrinsics, self.camera_height, self.depth_range, first.pose
         )
-        for key in ("candidate", "accepted", "frontier", "stop_reason", "action"):
+        spec = (
+            tree_services(self.tree_name, goal.granularity)
+            if self._tree_factory is None
+            else self.services
+        )
+        k = self.intrinsics
+        self.qssr = (
+            QSSR(self.config, self.world, k, self.camera_height, self.depth_range[1], spec.qssr)
+            if spec.qssr is not None
+            else None
+        )
+        self.avv = (
+            AVV(
+                self.config,
+                self.world,
+                self.camera_height,
+                vfov_of(k.width, k.height, k.hfov_deg),
+                spec.avv,
+            )
+            if spec.avv is not None
+            else None
+        )
+        for key in (
+            "candidate",
+            "accepted",
+            "frontier",
+            "stop_reason",
+            "action",
+            "verify_with",
+            "pending_query",
+        ):
             self._bb.set(key, None)
         self._bb.set("events", [])
+        self._bb.set("panorama", [])
+        self._bb.set("qssr", self.qssr)
+        self._bb.set("avv", self.avv)
         self._bb.set("instruction", instruction)
         self._bb.set("goal", goal)
         self._bb.set("config", self.config)

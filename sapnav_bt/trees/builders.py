@@ -8,11 +8,13 @@ leaves. New trees register with :func:`register_tree`.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import OneShotPolicy
 
+from ..avv.service import AVVVariant
 from ..behaviours.act import Approach, GiveUp, StepBudget
 from ..behaviours.candidate import DetectCandidate
 from ..behaviours.explore import Explore, InitialPanorama
@@ -20,14 +22,45 @@ from ..behaviours.perceive import Perceive
 from ..core.config import SapNavConfig
 from ..core.errors import TreeError
 from ..core.types import Granularity
+from ..qssr.service import QSSRVariant
 
 TreeBuilder = Callable[[Granularity, SapNavConfig], Behaviour]
-_TREES: dict[str, tuple[TreeBuilder, str]] = {}
 
 
-def register_tree(name: str, builder: TreeBuilder, description: str = "") -> None:
-    """Make a tree buildable by name (user packages add their own)."""
-    _TREES[name] = (builder, description)
+@dataclass(frozen=True)
+class ServiceSpec:
+    """Which per-episode services a tree needs besides the maps and perception."""
+
+    qssr: QSSRVariant | None = None
+    avv: AVVVariant | None = None
+
+
+def _no_services(_: Granularity) -> ServiceSpec:
+    return ServiceSpec()
+
+
+_TREES: dict[str, tuple[TreeBuilder, str, Callable[[Granularity], ServiceSpec]]] = {}
+
+
+def register_tree(
+    name: str,
+    builder: TreeBuilder,
+    description: str = "",
+    services: Callable[[Granularity], ServiceSpec] | None = None,
+) -> None:
+    """Make a tree buildable by name (user packages add their own).
+
+    ``services(granularity)`` says which services (QSSR, AVV variants) the agent must put on
+    the blackboard for it; by default none.
+    """
+    _TREES[name] = (builder, description, services or _no_services)
+
+
+def tree_services(name: str, granularity: Granularity | str) -> ServiceSpec:
+    """The services tree ``name`` needs at ``granularity``."""
+    if name not in _TREES:
+        raise TreeError(f"unknown tree {name!r}; choose from {', '.join(tree_names())}")
+    return _TREES[name][2](Granularity(granularity))
 
 
 def tree_names() -> list[str]:

@@ -1,0 +1,227 @@
+"""QSSR: the Queryable Spatial-Semantic Representation as one per-episode service.
+
+It owns S1 (door tracking and room segmentation), S2 (room memory: snapshots ``V_k`` and types
+``C_k``, and the snapshot triggers) and S3 (the sub-room field ``Φ``), and answers spatial
+queries about candidates. Each stage can be switched off for the paper's ablations:
+
+=============  ============  =========  ======================================
+variant        segmentation  snapshots  field
+=============  ============  =========  ======================================
+S1+S2+S3       yes           yes        yes  (SAP-Nav)
+S1+S2          yes           yes        no
+S3 only        no            no         yes
+no QSSR        (the tree has no SpatialQuery leaf; the service is not built)
+=============  ============  =========  ======================================
+
+Per step :meth:`QSSR.update` (called by the ``Perceive`` leaf) fuses this frame's door
+detections, updates the segmentation and ``Φ``, and works out whether a room snapshot is due
+(``pending``); the ``RoomSnapshot`` leaf performs it.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy.typing as npt
+
+from ..core.config import SapNavConfig
+from ..core.types import Goal, Granularity, Intrinsics, Observation, Pose
+from ..core.vocabulary import load_vocabulary
+from ..mapping.world import WorldModel
+from ..perception.answers import Detection
+from ..perception.suite import PerceptionSuite
+from .doors import DoorTracker
+from .field import SubRoomField
+from .query import QueryVerdict, SpatialQuery
+from .rooms import RoomMemory, Snapshot
+from .segmentation import RoomSegmenter, SegmentationUpdate
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class QSSRVariant:
+    """Which QSSR stages run."""
+
+    segmentation: bool = True
+    snapshots: bool = True
+    field: bool = True
+
+    @property
+    def name(self) -> str:
+        """The paper's label of the variant."""
+        parts = [
+            p
+            for p, on in (("S1", self.segmentation), ("S2", self.snapshots), ("S3", self.field))
+            if on
+        ]
+        return "+".join(parts) if parts else "none"
+
+
+@dataclass(frozen=True)
+class PendingSnapshot:
+    """A room snapshot that is due: which room, why, and the yaws to capture."""
+
+    room_id: int
+    reason: str
+    heading: float
+    yaws: tuple[float, ...]
+
+
+class QSSR:
+    """Rooms, their types and snapshots, the sub-room field, and spatial queries."""
+
+    def __init__(
+        self,
+        config: SapNavConfig,
+        world: WorldModel,
+        intrinsics: Intrinsics,
+        camera_height: float,
+        max_depth: float,
+        variant: QSSRVariant | None = None,
+    ) -> None:
+        self.config = config
+        self.variant = variant or QSSRVariant()
+        v = self.variant
+        qc = config.qssr
+        self.world = world
+        self.doors = DoorTracker(world.maps, intrinsics, camera_height, max_depth, qc)
+        self.segmenter = RoomSegmenter(world.maps, qc, clearance_m=config.agent.radius)
+        self.memory = RoomMemory(qc)
+        self.field = (
+            SubRoomField(
+                world.maps, intrinsics, camera_height, max_depth, load_vocabulary().room_types, qc
+            )
+            if v.field
+            else None
+        )
+        self.query = SpatialQuery(
+            self.memory,
+            self.field,
+            self.segmenter,
+            maps=world.maps,
+            use_rooms=v.segmentation and v.snapshots,
+            use_field=v.field,
+        )
+        self.last_update: SegmentationUpdate | None = None
+        self.pending: PendingSnapshot | None = None
+        self.entered_rooms: set[int] = set()
+        self.initial_done = False
+        self._turn = math.radians(config.agent.turn_angle_deg)
+        self.turn_rad = self._turn
+        self.min_snapshot_area_m2 = 2.0
+
+    # -- per step --------------------------------------------------------------------------
+    def update(
+        self, obs: Observation, detections: Sequence[Detection], perception: PerceptionSuite
+    ) -> None:
+        """Fuse this step's evidence (doors, free space, scene logits)."""
+        if self.variant.segmentation:
+            doors = [d for d in detections if d.label == "door"]
+            self.doors.observe(doors, obs.depth, obs.pose, obs.step)
+            upd = self.segmenter.update(self.doors.doors(), (obs.pose.x, obs.pose.y), obs.step)
+            self.last_update = upd
+            if upd.entered is not None:
+                self.entered_rooms.add(upd.entered)
+        if self.field is not None:
+            self.field.update(perception.encode_scene(obs), obs.depth, obs.pose)
+        if self.variant.snapshots and self.pending is None:
+            self.pending = self._due(obs.pose)
+
+    def _due(self, pose: Pose) -> PendingSnapshot | None:
+        upd = self.last_update
+        if upd is None or upd.current_room is None or not self.initial_done:
+            return None
+        rid = upd.current_room
+        try:
+            room = self.segmenter.room(rid)
+        except KeyError:
+            return None
+        if room.area_m2 < self.min_snapshot_area_m2:
+            return None  # a sliver of a room: wait until it is a room
+        trigger = self.memory.pending_trigger(
+            rid, room.area_m2, entered=True, has_snapshot=bool(self.memory.record(rid).snapshots)
+        )
+        if trigger is None:
+            return None
+        centroid = None
+        if trigger == "expansion":
+            rows, cols = self.segmenter.cells_of(rid)
+            centroid = self.memory.new_cells_centroid(rid, rows, cols, self.world.maps.spec)
+        heading = self.memory.snapshot_heading(room, trigger, pose, centroid)
+        yaws = tuple(self.memory.snapshot_yaws(heading, self._turn))
+        log.debug("room %d: %s snapshot due, heading %.0f°", rid, trigger, math.degrees(heading))
+        return PendingSnapshot(rid, trigger, heading, yaws)
+
+    # -- snapshots -------------------------------------------------------------------------
+    def classify_snapshot(
+        self,
+        room_id: int | None,
+        frames: Sequence[Observation],
+        reason: str,
+        heading: float,
+        perception: PerceptionSuite,
+    ) -> set[str]:
+        """Classify a finished snapshot of a room and add the answer to ``C_k``."""
+        if room_id is None:
+            room_id = self.current_room()
+        if room_id is None:
+            return set()
+        snap = Snapshot(
+            frames=tuple(frames),
+            step=frames[-1].step,
+            reason=reason,  # type: ignore[arg-type]
+            heading=heading,
+        )
+        area = None
+        cells = None
+        version = None
+        try:
+            room = self.segmenter.room(room_id)
+            area, version = room.area_m2, room.version
+            cells = self.segmenter.cells_of(room_id)
+        except KeyError:
+            pass
+        self.memory.classify(
+            room_id,
+            snap,
+            perception,
+            area_m2=area,
+            room_version=version,
+            cells=cells,
+            spec=self.world.maps.spec if cells else None,
+        )
+        if reason == "initial":
+            self.initial_done = True
+        if self.pending is not None and self.pending.room_id == room_id:
+            self.pending = None
+        return self.memory.types_of(room_id)
+
+    def current_room(self) -> int | None:
+        """The room the agent is in (by the last segmentation update)."""
+        return self.last_update.current_room if self.last_update is not None else None
+
+    # -- queries -----------------------------------------------------------------------
+    def check(
+        self,
+        goal: Goal,
+        candidate_id: int,
+        rows: npt.ArrayLike,
+        cols: npt.ArrayLike,
+        perception: PerceptionSuite,
+    ) -> QueryVerdict:
+        """Does a candidate satisfy the goal's room (and region) constraint?"""
+        fp = (rows, cols)
+        room_type = goal.room_type or ""
+        if goal.granularity == Granularity.REGION and goal.region_description:
+            if not (self.variant.segmentation and self.variant.snapshots):
+                # without rooms and snapshots there is nothing to ask the VLM about: the room
+                # type only (S3)
+                return self.query.check_room(fp, room_type, candidate_id=candidate_id)
+            return self.query.check_region(
+                fp, room_type, goal.region_description, perception, candidate_id=candidate_id
+            )
+        return self.query.check_room(fp, room_type, candidate_id=candidate_id)
