@@ -118,15 +118,120 @@ class EpisodeDiagnostics:
             return "stopped_away_from_target"
         return "stuck"
 
-    def summary(self, agent: NavAgent | None) -> dict[str, Any]:
-        """Per-episode diagnostics for the results file."""
+    def summary(self, agent: NavAgent | None, raster: Any = None) -> dict[str, Any]:
+        """Per-episode diagnostics for the results file (QSSR and AVV ones when they ran)."""
         out: dict[str, Any] = {
             "saw_target": self.saw_target,
             "first_seen_step": self.first_seen_step,
             "max_target_pixels": self.max_target_pixels,
         }
-        if agent is not None and agent.world is not None:
-            out["candidates"] = len(agent.world.objects.candidates())
-            out["blacklisted"] = len(agent.world.blacklist_entries())
-            out["stop_reason"] = agent.blackboard_value("stop_reason")
+        if agent is None or agent.world is None:
+            return out
+        world = agent.world
+        out["candidates"] = len(world.objects.candidates())
+        out["blacklisted"] = len(world.blacklist_entries())
+        out["stop_reason"] = agent.blackboard_value("stop_reason")
+        targets = set(self.episode.target_ids)
+        if agent.avv is not None and agent.avv.logs:
+            logs = agent.avv.logs
+            verdicts = []
+            for cid, lg in logs.items():
+                cand = world.objects.get(cid)
+                truth = candidate_truth(cand) if cand is not None else None
+                if lg.verdict is not None and truth is not None:
+                    verdicts.append((lg.verdict, truth in targets))
+            out["avv"] = {
+                "candidates": len(logs),
+                "repositions_per_candidate": float(
+                    np.mean([lg.repositions for lg in logs.values()])
+                ),
+                "sufficiency_scores": [s for lg in logs.values() for s in lg.scores],
+                "verified": len(verdicts),
+                "verification_correct": sum(1 for v, t in verdicts if v == t),
+                "accepted": sum(1 for v, _ in verdicts if v),
+                "false_accepts": sum(1 for v, t in verdicts if v and not t),
+                "true_rejects": sum(1 for v, t in verdicts if not v and not t),
+                "false_rejects": sum(1 for v, t in verdicts if not v and t),
+            }
+        if agent.qssr is not None and raster is not None:
+            out["qssr"] = qssr_diagnostics(agent, raster, self.episode)
         return out
+
+
+def qssr_diagnostics(agent: NavAgent, raster: Any, episode: Episode) -> dict[str, Any]:
+    """QSSR quality against ground truth: segmentation IoU, ĉ accuracy, query accuracy.
+
+    * ``segmentation_iou``: mean over segmented rooms of the IoU with the true room they
+      overlap most (on explored cells);
+    * ``room_type_accuracy``: share of explored room cells whose predicted type (the room's
+      single ``C_k``, else the ``Φ`` argmax within ``C_k``) equals the true functional type;
+    * ``query_accuracy``: share of decided spatial queries that were right.
+    """
+    from ..core.vocabulary import load_vocabulary
+
+    qssr = agent.qssr
+    world = agent.world
+    assert qssr is not None and world is not None
+    out: dict[str, Any] = {"rooms": len(qssr.segmenter.rooms())}
+    maps = world.maps
+    if "room_id" not in maps:
+        return out
+    ids = maps["room_id"]
+    rr, cc = np.nonzero(ids >= 0)
+    if rr.size == 0:
+        return out
+    xs, ys = maps.spec.cell_to_world(rr, cc)
+    tr, tc = raster.spec.world_to_cell(xs, ys)
+    ok = raster.spec.contains(tr, tc)
+    rr, cc, tr, tc = rr[ok], cc[ok], tr[ok], tc[ok]
+    pred = ids[rr, cc].astype(np.int64)
+    true_room = raster.room_index[tr, tc].astype(np.int64)
+    true_type = raster.area_type[tr, tc].astype(np.int64)
+    ious = []
+    for rid in np.unique(pred):
+        mine = pred == rid
+        rooms_here = true_room[mine]
+        rooms_here = rooms_here[rooms_here >= 0]
+        if rooms_here.size == 0:
+            continue
+        best = int(np.bincount(rooms_here).argmax())
+        inter = int(np.sum(mine & (true_room == best)))
+        union = int(np.sum(mine | (true_room == best)))
+        ious.append(inter / union if union else 0.0)
+    out["segmentation_iou"] = float(np.mean(ious)) if ious else None
+    types = load_vocabulary().room_types
+    t_index = {t: i for i, t in enumerate(types)}
+    predicted = np.full(pred.shape, -1, dtype=np.int64)
+    for rid in np.unique(pred):
+        ck = sorted(qssr.memory.types_of(int(rid)))
+        mine = pred == rid
+        if len(ck) == 1:
+            predicted[mine] = t_index.get(ck[0], -1)
+        elif len(ck) > 1 and qssr.field is not None:
+            dist = qssr.field.distribution(rr[mine], cc[mine])
+            cols = [qssr.field.index_of(t) for t in ck]
+            valid = [(c, t) for c, t in zip(cols, ck, strict=True) if c is not None]
+            if valid:
+                sub = dist[:, [c for c, _ in valid]]
+                choice = np.argmax(sub, axis=1)
+                predicted[mine] = np.array([t_index[valid[k][1]] for k in choice])
+    have = predicted >= 0
+    out["room_type_coverage"] = float(have.mean())
+    out["room_type_accuracy"] = (
+        float(np.mean(predicted[have] == true_type[have])) if have.any() else None
+    )
+    decided = [(cid, okv) for cid, (okv, _) in qssr.decisions.items() if okv is not None]
+    right = 0
+    for cid, okv in decided:
+        cand = world.objects.get(cid)
+        truth = candidate_truth(cand) if cand is not None else None
+        if truth is None:
+            continue
+        obj = raster.house.object(truth)
+        sat = raster.house.object_room_type(obj) == episode.goal.room_type
+        if episode.goal.granularity.value == "region":
+            sat = sat and truth in set(episode.target_ids)
+        right += int(sat == okv)
+    out["queries"] = len(decided)
+    out["query_accuracy"] = right / len(decided) if decided else None
+    return out

@@ -101,7 +101,9 @@ def run_episode(
             "failure_cause": cause,
             "stop_called": stop_called,
             "model_calls": _calls(agent),
-            "diagnostics": diag.summary(agent if isinstance(agent, NavAgent) else None),
+            "diagnostics": diag.summary(
+                agent if isinstance(agent, NavAgent) else None, getattr(env, "raster", None)
+            ),
             "wall_time_s": time.perf_counter() - t0,
         }
     )

@@ -113,6 +113,7 @@ class QSSR:
         self._turn = math.radians(config.agent.turn_angle_deg)
         self.turn_rad = self._turn
         self.min_snapshot_area_m2 = 2.0
+        self.decisions: dict[int, tuple[bool | None, str]] = {}
 
     # -- per step --------------------------------------------------------------------------
     def update(
@@ -214,6 +215,18 @@ class QSSR:
         perception: PerceptionSuite,
     ) -> QueryVerdict:
         """Does a candidate satisfy the goal's room (and region) constraint?"""
+        verdict = self._check(goal, candidate_id, rows, cols, perception)
+        self.decisions[candidate_id] = (verdict.ok, verdict.reason)
+        return verdict
+
+    def _check(
+        self,
+        goal: Goal,
+        candidate_id: int,
+        rows: npt.ArrayLike,
+        cols: npt.ArrayLike,
+        perception: PerceptionSuite,
+    ) -> QueryVerdict:
         fp = (rows, cols)
         room_type = goal.room_type or ""
         if goal.granularity == Granularity.REGION and goal.region_description:
