@@ -77,6 +77,12 @@ class ObstacleMapConfig(_Section):
     explored_radius: float | None = Field(
         None, gt=0.0, description="explored-cone radius (m); default: camera max_depth"
     )
+    safety_margin: float = Field(
+        0.07,
+        ge=0.0,
+        le=0.5,
+        description="navigable space keeps this much more than the agent radius from obstacles",
+    )
     frontier_min_cells: int = Field(
         6, ge=1, description="frontiers shorter than this many cells are dropped"
     )

@@ -78,7 +78,7 @@ class WorldModel:
             camera_height,
             self.min_depth,
             self.max_depth,
-            radius,
+            radius + mc.obstacles.safety_margin,
             mc.obstacles,
         )
         self.heights = HeightMap(self.maps, min_depth=self.min_depth)
