@@ -1,0 +1,72 @@
+"""The sapnav command end to end: sim gen / show, episodes gen, run (with recording and PNG)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from rerun.chunk import RrdReader
+
+from sapnav_bt.cli import main
+from sapnav_bt.sim.episodes import load_episodes
+from sapnav_bt.sim.house import load_house
+
+SMALL = "camera:\n  width: 160\n  height: 120\n"
+
+
+def test_sim_gen_and_show(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["sim", "gen", "--seed", "2", "--out", str(tmp_path)]) == 0
+    house = load_house(tmp_path / "house-2.yaml")
+    assert house.seed == 2 and (tmp_path / "house-2.png").stat().st_size > 1000
+    out = tmp_path / "views"
+    assert main(["sim", "show", str(tmp_path / "house-2.yaml"), "--out", str(out)]) == 0
+    for name in ("plan", "rgb", "depth", "instance"):
+        assert (out / f"{name}.png").stat().st_size > 100
+    assert main(["sim", "show", "2", "--pose", "1.0,1.0,0.5", "--out", str(out)]) == 0
+    assert "rooms" in capsys.readouterr().out
+
+
+def test_bad_input_is_a_clear_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("rooms: 3\n")
+    assert main(["sim", "show", str(bad), "--out", str(tmp_path)]) == 2
+    assert "bad.yaml" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["sim", "show", "2", "--pose", "one,two", "--out", str(tmp_path)])
+    assert main(["run", "--tree", "nope"]) == 2
+    assert "choose from" in capsys.readouterr().err
+
+
+def test_episodes_gen(tmp_path: Path) -> None:
+    out = tmp_path / "eps.jsonl"
+    assert main(["episodes", "gen", "--houses", "0-1", "--per-level", "1", "--out", str(out),
+                 "--quiet"]) == 0
+    eps = load_episodes(out)
+    assert len(eps) == 8 and {e.house.seed for e in eps} == {0, 1}
+
+
+def test_run_records_and_draws(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    cfg = tmp_path / "small.yaml"
+    cfg.write_text(SMALL + "agent:\n  max_steps: 40\n")
+    rrd, png = tmp_path / "run.rrd", tmp_path / "run.png"
+    rc = main(["run", "--tree", "sapnav", "--house", "0", "--granularity", "room", "--config",
+               str(cfg), "--record", str(rrd), "--topdown", str(png)])
+    assert rc == 0
+    text = capsys.readouterr().out
+    for word in ("success:", "SPL:", "steps:", "path length:", "model calls:"):
+        assert word in text
+    assert png.stat().st_size > 1000
+    entities = {c.entity_path.lstrip("/") for c in RrdReader(rrd).stream()}
+    for e in ("camera/rgb", "camera/depth", "map/occupancy", "tree/text", "tree/graph",
+              "events", "map/trajectory"):
+        assert e in entities, (e, sorted(entities))
+
+
+def test_run_with_free_instruction(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    cfg = tmp_path / "small.yaml"
+    cfg.write_text(SMALL + "agent:\n  max_steps: 30\n")
+    rc = main(["run", "--tree", "vlfm", "--house", "0", "--config", str(cfg),
+               "--instruction", "go to the couch"])
+    assert rc == 0
+    assert "go to the couch" in capsys.readouterr().out
+    assert main(["run", "--house", "0", "--instruction", "find the piano"]) == 2
