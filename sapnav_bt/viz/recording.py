@@ -18,7 +18,11 @@ Entity paths (see ``docs/watching.md``):
   every step, in the pixel frame of the last logged map image;
 * ``tree/text`` (markdown), ``tree/graph`` (graph nodes + directed edges), ``events`` and
   ``blackboard`` (text logs), ``stats/model_calls``, ``stats/frontiers``,
-  ``stats/candidates`` (scalars).
+  ``stats/candidates`` (scalars);
+* with a QSSR service: ``map/rooms`` and ``map/phi`` (segmentation images, with their
+  annotation contexts), ``map/doors``, ``map/room_labels``, ``snapshots/room_<k>``; with an
+  AVV service: ``map/viewpoints``, ``map/v_star``, ``map/rays``, ``avv/sufficiency``,
+  ``avv/tau`` — plus their lines in ``events`` (built by :mod:`.qssr_avv_layers`).
 
 Map pixel frame: the map images show a crop (rows ``r0:r1``, columns ``c0:c1``) of the
 agent's grid, flipped so +y is up. A world point ``(x, y)`` is drawn at column
@@ -44,12 +48,15 @@ import numpy.typing as npt
 import rerun as rr
 import rerun.blueprint as rrb
 
+from ..avv.service import AVV
 from ..core.errors import InputError
 from ..core.grid import GridSpec
 from ..core.types import Observation
 from ..mapping.frontiers import Frontier
 from ..mapping.world import WorldModel
+from ..qssr.service import QSSR
 from ..trees.agent import NavAgent
+from . import qssr_avv_layers as qa
 from .tree_display import status_colour, status_map, status_markdown, tree_to_graph
 
 log = logging.getLogger(__name__)
@@ -219,6 +226,14 @@ class EpisodeRecorder:
         self._prev_bb: dict[str, str] = {}
         self._prev_events = 0
         self._last_agent: NavAgent | None = None
+        # QSSR / AVV change tracking
+        self._rooms_sig: object = None
+        self._labels_sig: object = None
+        self._doors_sig: object = None
+        self._phi_sig: int | None = None
+        self._snap_counts: dict[int, int] = {}
+        self._choice: object = None
+        self._diff = qa.ServiceDiff()
 
     # -- the step callback -------------------------------------------------------------
     def log_step(self, step: int, obs: Observation, action: object, agent: object) -> None:
@@ -248,6 +263,7 @@ class EpisodeRecorder:
             self._log_blackboard(step, nav)
             if nav.world is not None:
                 self._log_maps(step, obs, nav)
+                self._log_services(step, nav, fresh=self._last_map_step == step)
             self._log_stats(nav)
             self._last_agent = nav
         self.steps_logged += 1
@@ -548,6 +564,103 @@ class EpisodeRecorder:
             ),
         )
 
+    # -- QSSR and AVV ------------------------------------------------------------------
+    def _log_services(self, step: int, nav: NavAgent, *, fresh: bool) -> None:
+        """QSSR and AVV layers; ``fresh``: the map images (and so the frame) were just logged."""
+        frame = self._frame
+        if frame is None:
+            return
+        if nav.qssr is not None:
+            self._log_qssr(step, nav.qssr, frame, fresh)
+        if nav.avv is not None:
+            self._log_avv(nav, nav.avv, frame, fresh)
+
+    def _log_qssr(self, step: int, qssr: QSSR, frame: _MapFrame, fresh: bool) -> None:
+        rec = self.rec
+        win = (slice(frame.r0, frame.r1), slice(frame.c0, frame.c1))
+        rooms = qssr.segmenter.rooms()
+        types_of = qssr.memory.types_of
+        # the raster when the room set or a C_k changes (or with the maps); the labels (tiny)
+        # also when a room's cells change enough to bump its version (its centroid moves)
+        sig = tuple((r.id, qa.types_text(types_of(r.id))) for r in rooms)
+        lsig = (sig, tuple(r.version for r in rooms))
+        if fresh or sig != self._rooms_sig:
+            ids = np.asarray(qssr.segmenter.room_layer[win])[::-1]
+            rec.log(
+                "map/rooms",
+                qa.rooms_context(rooms, types_of),
+                rr.SegmentationImage(qa.class_image(ids), opacity=0.5, draw_order=1.0),
+            )
+            self._rooms_sig = sig
+        if fresh or lsig != self._labels_sig:
+            if rooms:
+                rec.log("map/room_labels", qa.room_label_points(rooms, types_of, frame.to_px))
+            else:
+                rec.log("map/room_labels", rr.Clear(recursive=False))
+            self._labels_sig = lsig
+        doors = qssr.doors.doors(confirmed_only=False)
+        dsig = tuple(
+            (d.id, d.confirmed, round(d.centre[0], 2), round(d.centre[1], 2), round(d.width, 2))
+            for d in doors
+        )
+        if fresh or dsig != self._doors_sig:
+            if doors:
+                ext = qssr.config.qssr.door_cut_extension
+                rec.log("map/doors", qa.door_strips(doors, frame.to_px, ext))
+            else:
+                rec.log("map/doors", rr.Clear(recursive=False))
+            self._doors_sig = dsig
+        field = qssr.field
+        if fresh and field is not None:
+            phi = qa.class_image(np.asarray(field.argmax_map()[win])[::-1])
+            psig = zlib.crc32(phi.tobytes()) ^ hash((frame.r0, frame.r1, frame.c0, frame.c1))
+            if psig != self._phi_sig:
+                rec.log(
+                    "map/phi",
+                    qa.phi_context(field.room_types),
+                    rr.SegmentationImage(phi, opacity=0.5, draw_order=1.0),
+                )
+                self._phi_sig = psig
+        for record in qssr.memory.records():
+            done = self._snap_counts.get(record.room_id, 0)
+            for snap in record.snapshots[done:]:
+                at = min(int(snap.step), step)
+                rec.set_time("step", sequence=at)
+                if snap.frames:
+                    img = qa.stitch_frames([np.asarray(f.rgb) for f in snap.frames])
+                    # draw order = step: in the snapshots view the latest one is on top
+                    enc = qa.jpeg(img, self.jpeg_quality, draw_order=float(at))
+                    rec.log(f"snapshots/room_{record.room_id}", enc)
+                line = qa.snapshot_line(record.room_id, snap.reason, record.types)
+                rec.log("events", rr.TextLog(line, level=rr.TextLogLevel.INFO))
+                rec.set_time("step", sequence=step)
+            self._snap_counts[record.room_id] = len(record.snapshots)
+        for line in self._diff.qssr(qssr.decisions):
+            rec.log("events", rr.TextLog(line, level=rr.TextLogLevel.INFO))
+
+    def _log_avv(self, nav: NavAgent, avv: AVV, frame: _MapFrame, fresh: bool) -> None:
+        rec = self.rec
+        choice = avv.last_choice
+        if choice is not self._choice or (fresh and choice is not None):
+            if choice is None:
+                for path in ("map/viewpoints", "map/v_star", "map/rays"):
+                    rec.log(path, rr.Clear(recursive=False))
+            else:
+                rec.log("map/viewpoints", qa.viewpoint_points(choice, frame.to_px))
+                rec.log("map/v_star", qa.v_star_point(choice, frame.to_px))
+                footprint = _footprint_xy(nav)
+                if footprint is not None:
+                    rec.log("map/rays", qa.ray_strips(choice.best, footprint, frame.to_px))
+                else:
+                    rec.log("map/rays", rr.Clear(recursive=False))
+            self._choice = choice
+        lines, scores = self._diff.avv(avv.logs, avv.tau)
+        for line in lines:
+            rec.log("events", rr.TextLog(line, level=rr.TextLogLevel.INFO))
+        if scores:
+            rec.log("avv/sufficiency", rr.Scalars(float(scores[-1][1])))
+        rec.log("avv/tau", rr.Scalars(float(avv.tau)))
+
     # -- closing -----------------------------------------------------------------------
     def close(self) -> None:
         """Log a final map if the last one is stale, flush, and close the file (idempotent)."""
@@ -562,6 +675,7 @@ class EpisodeRecorder:
         ):
             self.rec.set_time("step", sequence=self._last_step)
             self._log_map_images(self._last_step, self._trajectory[-1], nav)
+            self._log_services(self._last_step, nav, fresh=True)
         self._closed = True
         try:
             self.rec.flush()
@@ -602,6 +716,24 @@ def _cached_frontiers(world: WorldModel) -> list[Frontier] | None:
     return cached if isinstance(cached, list) else None
 
 
+def _footprint_xy(nav: NavAgent) -> tuple[F64, F64] | None:
+    """World centres of the current candidate's footprint cells, if there is a candidate."""
+    world = nav.world
+    try:
+        cid = nav.blackboard_value("candidate")
+    except Exception:  # the tree never wrote it
+        return None
+    if world is None or not isinstance(cid, int):
+        return None
+    try:
+        cand = world.objects.get(cid)
+    except KeyError:
+        return None
+    if cand is None or len(cand.rows) == 0:
+        return None
+    return world.maps.spec.cell_to_world(cand.rows, cand.cols)
+
+
 def _acting_feedback(root: Any, action_name: str) -> str:
     """The feedback of the leaf that emitted this tick's action (best effort)."""
     chosen = ""
@@ -616,7 +748,18 @@ def _acting_feedback(root: Any, action_name: str) -> str:
 
 def default_blueprint() -> rrb.Blueprint:
     """The viewer layout: camera and depth, the maps, the tree graph and text, the logs."""
-    overlays = ["map/frontiers", "map/candidates", "map/agent", "map/trajectory", "map/path"]
+    overlays = [
+        "map/frontiers",
+        "map/candidates",
+        "map/agent",
+        "map/trajectory",
+        "map/path",
+        "map/doors",
+        "map/viewpoints",
+        "map/v_star",
+        "map/rays",
+    ]
+    rooms = ["map/doors", "map/room_labels", "map/agent", "map/trajectory"]
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
@@ -624,7 +767,11 @@ def default_blueprint() -> rrb.Blueprint:
                     name="camera", origin="camera", contents=["camera/rgb", "camera/detections"]
                 ),
                 rrb.Spatial2DView(name="depth", origin="camera/depth"),
-                rrb.TimeSeriesView(name="stats", origin="stats"),
+                rrb.Tabs(
+                    rrb.TimeSeriesView(name="stats", origin="stats"),
+                    rrb.TimeSeriesView(name="avv", origin="avv"),
+                    rrb.Spatial2DView(name="snapshots", origin="snapshots"),
+                ),
             ),
             rrb.Vertical(
                 rrb.Spatial2DView(name="map", origin="map", contents=["map/occupancy", *overlays]),
@@ -636,6 +783,12 @@ def default_blueprint() -> rrb.Blueprint:
                         name="height map",
                         origin="map",
                         contents=["map/height", "map/agent", "map/trajectory"],
+                    ),
+                    rrb.Spatial2DView(
+                        name="rooms", origin="map", contents=["map/occupancy", "map/rooms", *rooms]
+                    ),
+                    rrb.Spatial2DView(
+                        name="Φ", origin="map", contents=["map/occupancy", "map/phi", *rooms]
                     ),
                     rrb.TextDocumentView(name="map spec", origin="map/spec"),
                 ),
