@@ -10,9 +10,20 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from ..core.errors import PlanningError
+from ..core.errors import PerceptionError, PlanningError
+from ..core.types import Observation
+from ..perception.answers import Detection
 from .act import Approach
 from .base import SapNavBehaviour
+
+
+def _score(leaf: SapNavBehaviour, obs: Observation, detection: Detection) -> int:
+    """The sufficiency score; an unanswerable check counts as insufficient (s = 2)."""
+    try:
+        return int(leaf.bb.require("perception").score_sufficiency(obs, detection).score)
+    except PerceptionError as exc:
+        leaf.event(f"sufficiency could not be answered ({exc}); counted as insufficient")
+        return 2
 
 
 class SufficiencyCheck(SapNavBehaviour):
@@ -39,7 +50,7 @@ class SufficiencyCheck(SapNavBehaviour):
             return Status.FAILURE
         if state.moving:
             return Status.FAILURE
-        s = self.bb.require("perception").score_sufficiency(obs, view.detection).score
+        s = _score(self, obs, view.detection)
         view.score = s
         state.record(s, obs, view)
         avv.log(cid).scores.append(s)
@@ -84,7 +95,7 @@ class RepositionRetry(SapNavBehaviour):
                 and state.attempts > 0
             ):
                 if view is not None:
-                    s = self.bb.require("perception").score_sufficiency(obs, view.detection).score
+                    s = _score(self, obs, view.detection)
                     view.score = s
                     state.record(s, obs, view)
                     avv.log(cid).scores.append(s)
@@ -182,9 +193,17 @@ class Verify(SapNavBehaviour):
         if view is None:
             return Status.FAILURE
         goal = self.bb.require("goal")
-        answer = self.bb.require("perception").verify(
-            view.observation, view.detection, goal.category, goal.attributes
-        )
+        try:
+            answer = self.bb.require("perception").verify(
+                view.observation, view.detection, goal.category, goal.attributes
+            )
+        except PerceptionError as exc:  # policy: an unanswerable verification rejects
+            avv.log(cid).verdict = False
+            avv.log(cid).reason = f"model error: {exc}"
+            world.blacklist(cid, f"verification: model error: {exc}")
+            self.event(f"candidate {cid} rejected: verification could not be answered ({exc})")
+            self.bb.set("candidate", None)
+            return Status.FAILURE
         log = avv.log(cid)
         log.verdict = answer.accepted
         if answer.accepted:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
-from ..core.errors import PlanningError
+from ..core.errors import PerceptionError, PlanningError
 from ..core.types import Action, Granularity, wrap_angle
 from .base import SapNavBehaviour
 
@@ -107,7 +107,14 @@ class SpatialQuery(SapNavBehaviour):
         if cand is None:
             return Status.FAILURE
         qssr = self.bb.require("qssr")
-        verdict = qssr.check(goal, cid, cand.rows, cand.cols, self.bb.require("perception"))
+        try:
+            verdict = qssr.check(goal, cid, cand.rows, cand.cols, self.bb.require("perception"))
+        except PerceptionError as exc:  # policy: an unanswerable region query rejects
+            world.blacklist(cid, f"spatial: model error: {exc}")
+            self.event(f"candidate {cid} rejected: the spatial query could not be answered")
+            self.bb.set("candidate", None)
+            self.bb.set("pending_query", None)
+            return Status.FAILURE
         self.feedback_message = verdict.reason
         if verdict.ok:
             self.bb.set("pending_query", None)

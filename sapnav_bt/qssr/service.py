@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy.typing as npt
 
 from ..core.config import SapNavConfig
+from ..core.errors import PerceptionError
 from ..core.types import Goal, Granularity, Intrinsics, Observation, Pose
 from ..core.vocabulary import load_vocabulary
 from ..mapping.world import WorldModel
@@ -114,6 +115,7 @@ class QSSR:
         self.turn_rad = self._turn
         self.min_snapshot_area_m2 = 2.0
         self.decisions: dict[int, tuple[bool | None, str]] = {}
+        self.classification_errors = 0
 
     # -- per step --------------------------------------------------------------------------
     def update(
@@ -186,15 +188,20 @@ class QSSR:
             cells = self.segmenter.cells_of(room_id)
         except KeyError:
             pass
-        self.memory.classify(
-            room_id,
-            snap,
-            perception,
-            area_m2=area,
-            room_version=version,
-            cells=cells,
-            spec=self.world.maps.spec if cells else None,
-        )
+        try:
+            self.memory.classify(
+                room_id,
+                snap,
+                perception,
+                area_m2=area,
+                room_version=version,
+                cells=cells,
+                spec=self.world.maps.spec if cells else None,
+            )
+        except PerceptionError as exc:  # policy: the room stays unclassified
+            log.warning("room %s snapshot could not be classified: %s", room_id, exc)
+            self.memory.add_snapshot(room_id, snap)
+            self.classification_errors += 1
         if reason == "initial":
             self.initial_done = True
         if self.pending is not None and self.pending.room_id == room_id:

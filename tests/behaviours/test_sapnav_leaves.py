@@ -334,3 +334,28 @@ def test_verify_accepts_or_blacklists() -> None:
 def test_accept_candidate() -> None:
     with _h(AcceptCandidate(), candidate=5) as h:
         assert h.tick() == Status.SUCCESS and h.get("accepted") == 5
+
+
+class BrokenPerception:
+    """A model server that never answers."""
+
+    def score_sufficiency(self, *a: Any) -> Sufficiency:
+        from sapnav_bt.core import ModelServerError
+
+        raise ModelServerError("http://127.0.0.1:9/v1: unreachable")
+
+    def verify(self, *a: Any, **k: Any) -> Verification:
+        from sapnav_bt.core import ModelServerError
+
+        raise ModelServerError("http://127.0.0.1:9/v1: unreachable")
+
+
+def test_unanswerable_model_calls_follow_the_documented_policy() -> None:
+    avv = FakeAVV()
+    with _h(SufficiencyCheck(), avv=avv, perception=BrokenPerception(), candidate=1) as h:
+        assert h.tick() == Status.FAILURE  # insufficient
+        assert avv.state(1).last_score == 2
+    world = World(Cand(1))
+    with _h(Verify(), world=world, avv=FakeAVV(), perception=BrokenPerception(), candidate=1) as h:
+        assert h.tick() == Status.FAILURE
+        assert world.blacklisted[1].startswith("verification: model error")
