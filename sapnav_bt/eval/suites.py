@@ -1,0 +1,200 @@
+"""Named, seeded, versioned synthetic benchmark suites for ``sapnav bench``.
+
+A :class:`Suite` fixes everything that decides its episodes: the generator seeds of its houses,
+how many episodes per granularity each house gets, the episode sampler's seed, the step budget
+and the camera size.  Bump ``version`` whenever any of them (or the generator) changes, so
+cached episode files and result folders of the old version are not mistaken for the new one.
+
+``suite_episodes(suite, cache_dir)`` generates the episodes once and caches them to
+``<cache_dir>/episodes.jsonl`` (with ``<cache_dir>/suite.json`` naming the suite and version);
+reruns read the cache instead of regenerating.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Sequence
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from ..core.config import SapNavConfig
+from ..core.errors import SapNavError
+from ..core.types import Episode, Granularity, HouseRef
+from ..sim.episodes import generate_episodes, load_episodes, save_episodes
+
+log = logging.getLogger(__name__)
+
+EPISODES_FILE = "episodes.jsonl"
+SUITE_FILE = "suite.json"
+
+
+class CameraSize(BaseModel):
+    """The camera resolution a suite renders at (the field of view stays the config's)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    width: int = Field(gt=0, le=8192)
+    height: int = Field(gt=0, le=8192)
+
+
+class Suite(BaseModel):
+    """A named, versioned, fully seeded set of synthetic episodes."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    name: str = Field(min_length=1)
+    version: int = Field(1, ge=1)
+    house_seeds: tuple[int, ...] = Field(min_length=1)
+    per_level: int = Field(gt=0)
+    episode_seed: int = 0
+    max_steps: int = Field(500, gt=0)
+    camera: CameraSize = CameraSize(width=640, height=480)
+    description: str = ""
+
+    @property
+    def nominal_episodes(self) -> int:
+        """Houses × levels × per-level (a house that cannot fill a level yields fewer)."""
+        return len(self.house_seeds) * len(Granularity) * self.per_level
+
+    def config(self, base: SapNavConfig | None = None) -> SapNavConfig:
+        """``base`` (default config when ``None``) with this suite's camera size and budget."""
+        cfg = base or SapNavConfig()
+        camera = cfg.camera.model_copy(
+            update={"width": self.camera.width, "height": self.camera.height}
+        )
+        agent = cfg.agent.model_copy(update={"max_steps": self.max_steps})
+        return cfg.model_copy(update={"camera": camera, "agent": agent})
+
+    def house_episode_seed(self, house_seed: int) -> int:
+        """The episode sampler's seed for one house (distinct per house, fixed per suite)."""
+        return (self.episode_seed * 1_000_003 + house_seed) % (2**31 - 1)
+
+
+SUITES: dict[str, Suite] = {
+    s.name: s
+    for s in (
+        Suite(
+            name="smoke",
+            version=1,
+            house_seeds=(0, 1),
+            per_level=1,
+            episode_seed=0,
+            max_steps=150,
+            camera=CameraSize(width=160, height=120),
+            description="CI smoke test: 2 houses x 1 episode per level = 8 episodes, 150 steps, "
+            "160x120 camera; checks the pipeline, not the method",
+        ),
+        Suite(
+            name="dev",
+            version=1,
+            house_seeds=tuple(range(100, 125)),
+            per_level=2,
+            episode_seed=1,
+            max_steps=500,
+            camera=CameraSize(width=320, height=240),
+            description="development: 25 houses x 2 episodes per level (about 200), the four "
+            "levels balanced, the full 500-step budget, 320x240 camera",
+        ),
+        Suite(
+            name="full",
+            version=1,
+            house_seeds=tuple(range(1000, 1130)),
+            per_level=2,
+            episode_seed=2,
+            max_steps=500,
+            camera=CameraSize(width=320, height=240),
+            description="full: 130 houses x 2 episodes per level (about 1040), 500 steps, "
+            "320x240 camera",
+        ),
+    )
+}
+
+
+def suite_names() -> list[str]:
+    """The names of the built-in suites."""
+    return sorted(SUITES)
+
+
+def get_suite(name: str) -> Suite:
+    """The built-in suite called ``name``; unknown names raise ``SapNavError`` listing them."""
+    try:
+        return SUITES[name]
+    except KeyError:
+        raise SapNavError(
+            f"unknown suite {name!r}; choose from {', '.join(suite_names())}"
+        ) from None
+
+
+def generate_suite_episodes(suite: Suite, base: SapNavConfig | None = None) -> list[Episode]:
+    """Generate ``suite``'s episodes (deterministic: same suite, same episodes, same order)."""
+    from ..sim.generator import generate_house
+
+    cfg = suite.config(base)
+    episodes: list[Episode] = []
+    for seed in suite.house_seeds:
+        house = generate_house(seed)
+        made = generate_episodes(
+            house,
+            suite.per_level,
+            seed=suite.house_episode_seed(seed),
+            house_ref=HouseRef(seed=seed),
+            config=cfg,
+        )
+        if len(made) < suite.per_level * len(Granularity):
+            log.warning(
+                "suite %s: house %d yields %d of %d episodes",
+                suite.name,
+                seed,
+                len(made),
+                suite.per_level * len(Granularity),
+            )
+        episodes.extend(made)
+    return episodes
+
+
+def suite_episodes(
+    suite: Suite, cache_dir: str | Path | None = None, base: SapNavConfig | None = None
+) -> list[Episode]:
+    """The suite's episodes, read from ``<cache_dir>/episodes.jsonl`` when it was cached there.
+
+    The cache is used only when ``<cache_dir>/suite.json`` names the same suite definition
+    (name, version and every field); otherwise the episodes are generated and the cache written.
+    With ``cache_dir=None`` nothing is cached.
+    """
+    if cache_dir is None:
+        return generate_suite_episodes(suite, base)
+    folder = Path(cache_dir)
+    ep_path, meta_path = folder / EPISODES_FILE, folder / SUITE_FILE
+    want = suite.model_dump(mode="json")
+    if ep_path.is_file() and meta_path.is_file():
+        try:
+            have = json.loads(meta_path.read_text(encoding="utf-8"))
+        except (OSError, json.JSONDecodeError):
+            have = None
+        if have == want:
+            log.info("suite %s: reading cached episodes from %s", suite.name, ep_path)
+            return load_episodes(ep_path)
+        log.warning(
+            "suite %s: %s is for another suite definition; regenerating", suite.name, ep_path
+        )
+    episodes = generate_suite_episodes(suite, base)
+    folder.mkdir(parents=True, exist_ok=True)
+    save_episodes(episodes, ep_path)
+    meta_path.write_text(json.dumps(want, indent=1) + "\n", encoding="utf-8")
+    log.info("suite %s: cached %d episodes to %s", suite.name, len(episodes), ep_path)
+    return episodes
+
+
+def episodes_from_file(path: str | Path) -> list[Episode]:
+    """A user episode file (``.json`` / ``.jsonl``, as ``sapnav episodes gen`` writes)."""
+    return load_episodes(path)
+
+
+def level_counts(episodes: Sequence[Episode]) -> dict[str, int]:
+    """How many episodes each granularity has, in the levels' order."""
+    counts = {g.value: 0 for g in Granularity}
+    for e in episodes:
+        counts[e.granularity.value] += 1
+    return counts
