@@ -8,6 +8,11 @@ Subcommands:
                                              episodes at the four granularities
   sapnav run [--house SEED|FILE] [--granularity L] [--instruction TEXT] [--tree NAME] ...
                                              one episode of a tree in the embedded simulator
+  sapnav run --mission FILE [--tree NAME]    multi-goal missions (per-subtask results, SeqSR@K)
+  sapnav bench --suite NAME|--episodes FILE --variants A,B --out DIR [--resume] ...
+                                             tree variants side by side over a suite
+  sapnav tree list | show NAME|FILE.yaml [--granularity L] [--format F] [--out FILE] | schema
+                                             registered trees, one tree drawn, the file schema
 
 The CLI decides what the user sees: it prints results; the package itself only logs.
 """
@@ -153,6 +158,46 @@ def cmd_episodes_gen(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_missions(args: argparse.Namespace, cfg: object) -> int:
+    """``sapnav run --mission FILE``: every mission of the file, per-subtask results, SeqSR."""
+    from .core.config import SapNavConfig
+    from .eval.missions import load_missions, mission_metrics, run_mission
+    from .perception.sim.factory import make_sim_suite
+    from .sim.env import SimEnv
+    from .trees.agent import NavAgent
+
+    assert isinstance(cfg, SapNavConfig)
+    missions = load_missions(args.mission)
+    env = SimEnv(cfg)
+    results = []
+    for mission in missions:
+        agent = NavAgent(
+            args.tree,
+            make_sim_suite(args.profile),
+            env.intrinsics,
+            cfg,
+            env.camera_height,
+            env.depth_range,
+        )
+        print(f"mission {mission.mission_id}: {len(mission.subtasks)} subtasks")
+        with agent:
+            result = run_mission(env, agent, mission, keep_world=True, config=cfg)
+        for row in result.rows():
+            print(
+                f"  [{row['subtask'] + 1}] {row['granularity']:<8} "
+                f"{'success' if row['success'] else 'failure'}  SPL {row['spl']:.3f}  "
+                f"steps {row['steps']}  {row['instruction']!r} ({row['failure_cause']})"
+            )
+        results.append(result)
+    metrics = mission_metrics(results)
+    seq = "  ".join(
+        f"SeqSR@{k} {metrics[f'SeqSR@{k}']:.3f}" for k in range(1, len(metrics["per_subtask"]) + 1)
+    )
+    print(f"missions: {metrics['missions']}   SR: {metrics['SR']:.3f}   SPL: {metrics['SPL']:.3f}")
+    print(seq)
+    return 0
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     """Run one episode of a tree in the embedded simulator and print its metrics."""
     from .core.config import SapNavConfig
@@ -170,6 +215,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             f"--tree: unknown tree {args.tree!r}; choose from {', '.join(tree_names())}"
         )
     cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
+    if getattr(args, "mission", None):
+        return _run_missions(args, cfg)
     house, seed, path = _load_house(args.house)
     ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
     if args.instruction:
@@ -243,6 +290,149 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0 if result.error is None else 1
 
 
+def cmd_bench(args: argparse.Namespace) -> int:
+    """Run tree variants over a suite or episode file; print where results went and the SR/SPL
+    tables."""
+    from .core.config import SapNavConfig
+    from .eval.bench import check_variants, run_bench
+    from .eval.paper import paper_variants, render_paper_tables, write_paper_tables
+    from .eval.report import metric_table
+    from .eval.suites import episodes_from_file, get_suite, level_counts, suite_episodes
+
+    if (args.suite is None) == (args.episodes is None):
+        raise SapNavError("give exactly one of --suite NAME or --episodes FILE")
+    variants = [v.strip() for v in (args.variants or "").split(",") if v.strip()]
+    if args.paper_tables:
+        variants = list(dict.fromkeys([*variants, *paper_variants()]))
+    if not variants:
+        raise SapNavError("--variants: give at least one tree variant (or --paper-tables)")
+    variants = check_variants(variants)
+    base = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
+    out = Path(args.out)
+    if args.suite is not None:
+        suite = get_suite(args.suite)
+        episodes = suite_episodes(suite, out, base)
+        cfg, suite_name = suite.config(base), f"{suite.name}@v{suite.version}"
+    else:
+        episodes = episodes_from_file(args.episodes)
+        cfg, suite_name = base, Path(args.episodes).name
+    counts = ", ".join(f"{k} {v}" for k, v in level_counts(episodes).items())
+    print(
+        f"bench: {len(episodes)} episodes ({counts}) x {len(variants)} variants "
+        f"[{', '.join(variants)}], profile {args.profile}, "
+        f"{args.executor} executor"
+        + (f", {args.workers} workers" if args.executor == "local" else "")
+    )
+    result = run_bench(
+        episodes,
+        variants,
+        args.profile,
+        out,
+        workers=args.workers,
+        executor=args.executor,
+        resume=args.resume,
+        config=cfg,
+        suite=suite_name,
+        address=args.address,
+        quiet=args.quiet,
+    )
+    print(
+        f"ran {result.ran} task(s), skipped {result.skipped} already done, "
+        f"{result.errors} error(s), {result.wall_time_s:.1f} s "
+        f"({result.episodes_per_minute:.1f} episodes/min)"
+    )
+    print("\nSR (%, ± half the 95% CI)\n" + metric_table(result.summary, "SR"))
+    print("\nSPL (%, ± half the 95% CI)\n" + metric_table(result.summary, "SPL"))
+    written = [result.results_path, result.summary_json, result.summary_md, *result.plots]
+    if args.paper_tables:
+        print("\n" + render_paper_tables(result.summary))
+        written.append(write_paper_tables(result.summary, out))
+    print()
+    for p in written:
+        print(f"wrote {p}")
+    return 0
+
+
+def cmd_tree_list(args: argparse.Namespace) -> int:
+    """Print every registered tree with its description, and the shipped tree files."""
+    from .trees.builders import tree_description, tree_names
+    from .trees.files import shipped_tree_files
+
+    names = tree_names()
+    width = max((len(n) for n in names), default=0)
+    for name in names:
+        print(f"{name:<{width}}  {tree_description(name)}")
+    files = shipped_tree_files()
+    if files:
+        print(f"\ntree files ({files[0].parent}): {', '.join(p.name for p in files)}")
+    return 0
+
+
+def cmd_tree_show(args: argparse.Namespace) -> int:
+    """Draw a registered tree or a tree file at a granularity (unicode, dot, svg, png)."""
+    import shutil
+
+    import py_trees
+
+    from .trees.builders import build_tree, tree_names
+    from .trees.files import build_from_file, load_tree_file
+
+    target = str(args.tree)
+    if target.endswith((".yaml", ".yml")) or Path(target).is_file():
+        root = build_from_file(load_tree_file(target), args.granularity, source=target)
+    elif target in tree_names():
+        root = build_tree(target, args.granularity)
+    else:
+        raise SapNavError(
+            f"unknown tree {target!r}; give a tree file (.yaml) or one of {', '.join(tree_names())}"
+        )
+    fmt = args.format
+    if fmt == "unicode":
+        text = py_trees.display.unicode_tree(root)
+    else:
+        try:
+            graph = py_trees.display.dot_tree(root)
+        except ImportError as exc:
+            raise SapNavError(f"--format {fmt} needs pydot (pip install pydot): {exc}") from exc
+        if fmt == "dot":
+            text = graph.to_string()
+        else:
+            if shutil.which("dot") is None:
+                raise SapNavError(
+                    f"--format {fmt} needs Graphviz's `dot` program, which is not on PATH: "
+                    "install Graphviz (e.g. apt-get install graphviz) or use --format dot"
+                )
+            if not args.out:
+                raise SapNavError(f"--format {fmt} writes a file: give --out FILE.{fmt}")
+            out = Path(args.out)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            data = graph.create(format=fmt)
+            out.write_bytes(data if isinstance(data, bytes) else str(data).encode())
+            print(f"wrote {out}")
+            return 0
+    if args.out:
+        out = Path(args.out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text if text.endswith("\n") else text + "\n", encoding="utf-8")
+        print(f"wrote {out}")
+    else:
+        print(text)
+    return 0
+
+
+def cmd_tree_schema(args: argparse.Namespace) -> int:
+    """Print (or write) the JSON Schema of tree files."""
+    from .trees.spec import tree_file_schema_text
+
+    text = tree_file_schema_text()
+    if args.out:
+        Path(args.out).write_text(text, encoding="utf-8")
+        print(f"wrote {args.out}")
+    else:
+        print(text, end="")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``sapnav`` command."""
     p = argparse.ArgumentParser(prog="sapnav", description=__doc__.split("\n\n")[0])
@@ -305,7 +495,51 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--record", default=None, help="write a rerun recording (.rrd)")
     r.add_argument("--topdown", default=None, help="write a top-down PNG of the episode")
     r.add_argument("--show-tree", action="store_true", help="print the tree every tick")
+    r.add_argument(
+        "--mission",
+        default=None,
+        help="mission file (.json / .jsonl): run each multi-goal mission, print SeqSR@1..5",
+    )
     r.set_defaults(func=cmd_run)
+
+    b = sub.add_parser("bench", help="run tree variants side by side over a suite")
+    src = b.add_mutually_exclusive_group(required=True)
+    src.add_argument("--suite", default=None, help="built-in suite: smoke, dev or full")
+    src.add_argument("--episodes", default=None, help="episode file (.json / .jsonl)")
+    b.add_argument("--variants", default="", help="comma-separated tree names (sapnav tree list)")
+    b.add_argument(
+        "--profile",
+        default="realistic",
+        choices=["perfect", "realistic", "hard"],
+        help="simulated perception profile",
+    )
+    b.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    b.add_argument("--executor", choices=["local", "ray"], default="local")
+    b.add_argument("--address", default=None, help="Ray address (e.g. auto, ray://host:10001)")
+    b.add_argument("--config", default=None, help="SapNavConfig YAML")
+    b.add_argument("--out", required=True, help="output folder")
+    b.add_argument("--resume", action="store_true", help="skip episodes already in results")
+    b.add_argument(
+        "--paper-tables", action="store_true", help="also run and print the paper's tables"
+    )
+    b.add_argument("--quiet", action="store_true", help="no progress bar")
+    b.set_defaults(func=cmd_bench)
+    t = sub.add_parser("tree", help="behaviour trees: list, show, file schema").add_subparsers(
+        dest="tree_command", required=True
+    )
+    tl = t.add_parser("list", help="registered trees and their descriptions")
+    tl.set_defaults(func=cmd_tree_list)
+    ts = t.add_parser("show", help="draw a tree (a registered name or a tree file)")
+    ts.add_argument("tree", help="tree name (sapnav tree list) or tree file (.yaml)")
+    ts.add_argument(
+        "--granularity", default="region", choices=["scene", "room", "region", "instance"]
+    )
+    ts.add_argument("--format", default="unicode", choices=["unicode", "dot", "svg", "png"])
+    ts.add_argument("--out", default=None, help="write to FILE (required for svg/png)")
+    ts.set_defaults(func=cmd_tree_show)
+    tsc = t.add_parser("schema", help="the JSON Schema of tree files (for editors)")
+    tsc.add_argument("--out", default=None, help="write to FILE instead of printing")
+    tsc.set_defaults(func=cmd_tree_schema)
     return p
 
 

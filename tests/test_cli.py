@@ -39,8 +39,12 @@ def test_bad_input_is_a_clear_error(tmp_path: Path, capsys: pytest.CaptureFixtur
 
 def test_episodes_gen(tmp_path: Path) -> None:
     out = tmp_path / "eps.jsonl"
-    assert main(["episodes", "gen", "--houses", "0-1", "--per-level", "1", "--out", str(out),
-                 "--quiet"]) == 0
+    assert (
+        main(
+            ["episodes", "gen", "--houses", "0-1", "--per-level", "1", "--out", str(out), "--quiet"]
+        )
+        == 0
+    )
     eps = load_episodes(out)
     assert len(eps) == 8 and {e.house.seed for e in eps} == {0, 1}
 
@@ -49,24 +53,57 @@ def test_run_records_and_draws(tmp_path: Path, capsys: pytest.CaptureFixture[str
     cfg = tmp_path / "small.yaml"
     cfg.write_text(SMALL + "agent:\n  max_steps: 40\n")
     rrd, png = tmp_path / "run.rrd", tmp_path / "run.png"
-    rc = main(["run", "--tree", "sapnav", "--house", "0", "--granularity", "room", "--config",
-               str(cfg), "--record", str(rrd), "--topdown", str(png)])
+    rc = main(
+        [
+            "run",
+            "--tree",
+            "sapnav",
+            "--house",
+            "0",
+            "--granularity",
+            "room",
+            "--config",
+            str(cfg),
+            "--record",
+            str(rrd),
+            "--topdown",
+            str(png),
+        ]
+    )
     assert rc == 0
     text = capsys.readouterr().out
     for word in ("success:", "SPL:", "steps:", "path length:", "model calls:"):
         assert word in text
     assert png.stat().st_size > 1000
     entities = {c.entity_path.lstrip("/") for c in RrdReader(rrd).stream()}
-    for e in ("camera/rgb", "camera/depth", "map/occupancy", "tree/text", "tree/graph",
-              "events", "map/trajectory"):
+    for e in (
+        "camera/rgb",
+        "camera/depth",
+        "map/occupancy",
+        "tree/text",
+        "tree/graph",
+        "events",
+        "map/trajectory",
+    ):
         assert e in entities, (e, sorted(entities))
 
 
 def test_run_with_free_instruction(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     cfg = tmp_path / "small.yaml"
     cfg.write_text(SMALL + "agent:\n  max_steps: 30\n")
-    rc = main(["run", "--tree", "vlfm", "--house", "0", "--config", str(cfg),
-               "--instruction", "go to the couch"])
+    rc = main(
+        [
+            "run",
+            "--tree",
+            "vlfm",
+            "--house",
+            "0",
+            "--config",
+            str(cfg),
+            "--instruction",
+            "go to the couch",
+        ]
+    )
     assert rc == 0
     assert "go to the couch" in capsys.readouterr().out
     assert main(["run", "--house", "0", "--instruction", "find the piano"]) == 2

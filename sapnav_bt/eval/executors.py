@@ -358,9 +358,25 @@ def bench_tasks(
     suite: str,
     config: SapNavConfig,
 ) -> list[BenchTask]:
-    """One task per ``(variant, episode)``, grouped by episode so workers reuse houses."""
+    """One task per ``(variant, episode)``, grouped by episode so workers reuse houses.
+
+    A variant only runs at the levels where its tree differs from ``sapnav``'s: the QSSR
+    ablations build exactly SAP-Nav's tree at the scene and instance levels (no QSSR there),
+    so running them again would only duplicate those episodes.
+    """
     return [
         BenchTask(variant=v, episode=e, profile=profile, suite=suite, config=config)
         for e in episodes
         for v in variants
+        if e.granularity.value in variant_levels(v)
     ]
+
+
+QSSR_ONLY_VARIANTS = ("sapnav-no-qssr", "sapnav-s3", "sapnav-s1s2")
+
+
+def variant_levels(variant: str) -> tuple[str, ...]:
+    """The granularities a variant is evaluated at."""
+    if variant in QSSR_ONLY_VARIANTS:
+        return ("room", "region")
+    return ("scene", "room", "region", "instance")

@@ -73,8 +73,17 @@ class NavAgent:
         self.tick_listeners: list[Callable[[NavAgent, TickRecord], None]] = []
 
     # -- episode -------------------------------------------------------------------------
-    def reset(self, instruction: str, first: Observation) -> Goal:
-        """Parse the instruction, build the tree for its granularity and fresh maps."""
+    def reset(self, instruction: str, first: Observation, keep_world: bool = False) -> Goal:
+        """Parse the instruction, build the tree for its granularity and fresh maps.
+
+        ``keep_world=True`` (a later subtask of a multi-goal mission, LangMap's protocol) keeps
+        the previous subtask's :class:`WorldModel`, QSSR and AVV when a world exists, and
+        resets only the per-goal state: the blacklist (an object rejected for one goal may be
+        the next goal's target), the AVV's per-candidate states, QSSR's per-candidate
+        verdicts, cached plans and the blackboard's candidate / accepted / frontier keys. The
+        tree is rebuilt for the new goal's granularity; a QSSR (AVV) is created when the new
+        tree needs one and none exists yet.
+        """
         self.perception.reset_episode()
         goal = self.perception.parse(instruction)
         self.goal = goal
@@ -85,31 +94,36 @@ class NavAgent:
         )
         for node in self.root.iterate():
             node.setup(namespace=self.namespace)
-        self.world = WorldModel(
-            self.config, self.intrinsics, self.camera_height, self.depth_range, first.pose
-        )
+        keep = keep_world and self.world is not None
+        if keep:
+            assert self.world is not None
+            _reset_goal_state(self.world, self.qssr, self.avv)
+        else:
+            self.world = WorldModel(
+                self.config, self.intrinsics, self.camera_height, self.depth_range, first.pose
+            )
+            self.qssr = None
+            self.avv = None
+        world = self.world
+        assert world is not None
         spec = (
             tree_services(self.tree_name, goal.granularity)
             if self._tree_factory is None
             else self.services
         )
         k = self.intrinsics
-        self.qssr = (
-            QSSR(self.config, self.world, k, self.camera_height, self.depth_range[1], spec.qssr)
-            if spec.qssr is not None
-            else None
-        )
-        self.avv = (
-            AVV(
+        if spec.qssr is not None and self.qssr is None:
+            self.qssr = QSSR(
+                self.config, world, k, self.camera_height, self.depth_range[1], spec.qssr
+            )
+        if spec.avv is not None and self.avv is None:
+            self.avv = AVV(
                 self.config,
-                self.world,
+                world,
                 self.camera_height,
                 vfov_of(k.width, k.height, k.hfov_deg),
                 spec.avv,
             )
-            if spec.avv is not None
-            else None
-        )
         for key in (
             "candidate",
             "accepted",
@@ -131,11 +145,12 @@ class NavAgent:
         self._bb.set("world", self.world)
         self.step = 0
         log.info(
-            "agent %s: tree %s for %s goal %r",
+            "agent %s: tree %s for %s goal %r%s",
             self.namespace,
             self.tree_name,
             goal.granularity.value,
             goal.category,
+            " (maps kept)" if keep else "",
         )
         return goal
 
@@ -184,3 +199,26 @@ class NavAgent:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _reset_goal_state(world: WorldModel, qssr: QSSR | None, avv: AVV | None) -> None:
+    """Forget what belonged to the previous goal; keep the maps, candidates and rooms."""
+    world.blacklist_store.clear()
+    world.controller.reset()
+    world.last_path = None
+    world._goal_memo = {}
+    world._last_pose = None
+    world._last_action = None
+    world._plan_bumped_at = 0
+    world.plan_version += 1  # the step counter restarts: force a replan
+    world._frontiers = None
+    if qssr is not None:
+        qssr.decisions.clear()
+        qssr.query.reset()
+    if avv is not None:
+        avv._states.clear()
+        avv.logs.clear()
+        avv.last_choice = None
+        avv.move_steps.clear()
+        avv.tried.clear()
+        avv.facing.clear()

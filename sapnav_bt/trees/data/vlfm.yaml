@@ -1,0 +1,37 @@
+# VLFM-style passive baseline: detect the goal category, approach it, stop.
+# The granularity only shapes the value map's prompt; room, region and attribute
+# constraints are ignored — that is the point of the baseline.
+# yaml-language-server: $schema=./tree-file.schema.json
+name: vlfm
+description: "VLFM-style passive baseline: detect, approach, stop"
+granularities: [scene, room, region, instance]
+services: {qssr: null, avv: null}
+subtrees:
+  initial_panorama:
+    decorator:
+      type: OneShot
+      name: InitialPanorama (once)
+      params: {policy: on_successful_completion}
+      child: {leaf: {type: InitialPanorama, params: {turns: 12}}}
+  go_to_candidate:
+    sequence:
+      name: GoToCandidate
+      memory: false
+      children:
+        - leaf: {type: DetectCandidate, params: {min_score: 0.0}}
+        - leaf: {type: Approach, params: {key: candidate}}
+root:
+  sequence:
+    name: "VLFM[{granularity}]"
+    memory: false
+    children:
+      - leaf: {type: Perceive}
+      - subtree: initial_panorama
+      - selector:
+          name: Act
+          memory: false
+          children:
+            - leaf: {type: StepBudget}
+            - subtree: go_to_candidate
+            - leaf: {type: Explore}
+            - leaf: {type: GiveUp}

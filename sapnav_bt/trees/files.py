@@ -1,0 +1,488 @@
+"""Tree files: load a YAML tree, check it against the leaf registry, build it, register it.
+
+::
+
+    from sapnav_bt.trees.files import load_tree_file, build_from_file, register_tree_file
+
+    tf = load_tree_file("my-tree.yaml")          # TreeFileError names file + path + choices
+    root = build_from_file(tf, "room", config)   # a fresh py_trees tree
+    register_tree_file("my-tree.yaml")           # now NavAgent("my-tree", ...) / bench use it
+
+The shipped trees (``vlfm``, ``sapnav`` and its seven ablations) are in
+``sapnav_bt/trees/data/*.yaml``; they build node-for-node the same trees as the Python
+builders, which stay the registered defaults.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import py_trees
+import yaml
+from py_trees.behaviour import Behaviour
+from pydantic import TypeAdapter, ValidationError
+
+from ..avv.service import AVVVariant
+from ..core.config import SapNavConfig
+from ..core.errors import TreeError
+from ..core.types import Granularity
+from ..qssr.service import QSSRVariant
+from .builders import ServiceSpec, register_tree, tree_names
+from .registry import DECORATORS, LEAVES, PARALLEL_POLICIES, REQUIRED, LeafSpec
+from .spec import (
+    AVVSpec,
+    CompositeBody,
+    Node,
+    QSSRSpec,
+    TreeFile,
+    TreeFileError,
+    format_loc,
+    parse_tree_file,
+)
+
+log = logging.getLogger(__name__)
+
+DATA_DIR = Path(__file__).with_name("data")
+GRANULARITY_PLACEHOLDER = "{granularity}"
+
+
+# -- loading ------------------------------------------------------------------------------
+def load_tree_file(path: str | Path) -> TreeFile:
+    """Read, validate and check a YAML tree file (``yaml.safe_load`` only).
+
+    Raises :class:`TreeFileError` naming the file, the path inside it
+    (``root.selector.children[3].leaf.params.min_scor``) and the valid choices.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise TreeFileError(f"cannot read tree file: {exc.strerror}", path=str(p)) from exc
+    return loads_tree_file(text, source=str(p))
+
+
+def loads_tree_file(text: str, source: str = "<tree file>") -> TreeFile:
+    """Like :func:`load_tree_file` for YAML text (``source`` names it in errors)."""
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise TreeFileError(f"YAML syntax error: {where}{problem}", path=source) from None
+    tree_file = parse_tree_file(data, source)
+    check_tree_file(tree_file, source)
+    return tree_file
+
+
+def shipped_tree_files() -> list[Path]:
+    """The tree files shipped with sapnav-bt (``sapnav_bt/trees/data/*.yaml``)."""
+    return sorted(DATA_DIR.glob("*.yaml"))
+
+
+def shipped_tree_file(name: str) -> Path:
+    """The shipped file of tree ``name``."""
+    path = DATA_DIR / f"{name}.yaml"
+    if not path.is_file():
+        choices = ", ".join(p.stem for p in shipped_tree_files())
+        raise TreeError(f"no shipped tree file {name!r}; choose from {choices}")
+    return path
+
+
+# -- checking -----------------------------------------------------------------------------
+def _is_config_ref(value: Any) -> bool:
+    return isinstance(value, dict) and set(value) == {"config"}
+
+
+def _is_node_ref(value: Any) -> bool:
+    return isinstance(value, dict) and set(value) == {"ref"}
+
+
+def _config_value(dotted: Any, config: SapNavConfig) -> Any:
+    if not isinstance(dotted, str) or not dotted:
+        raise ValueError(f"{{config: ...}} needs a dotted path, got {dotted!r}")
+    obj: Any = config
+    for part in dotted.split("."):
+        fields = getattr(type(obj), "model_fields", None)
+        if fields is None or part not in fields:
+            choices = ", ".join(fields) if fields else "none (not a section)"
+            raise ValueError(f"config has no {dotted!r} ({part!r}: choose from {choices})")
+        obj = getattr(obj, part)
+    return obj
+
+
+def _type_check(annotation: Any, value: Any, type_name: str) -> Any:
+    try:
+        return TypeAdapter(annotation).validate_python(value)
+    except ValidationError as exc:
+        msg = exc.errors()[0].get("msg", "") if exc.errors() else str(exc)
+        raise ValueError(f"expected {type_name}, got {value!r} ({msg})") from None
+    except Exception:  # an annotation pydantic cannot check: accept the value
+        return value
+
+
+@dataclass
+class _Checker:
+    tree_file: TreeFile
+    source: str
+    stack: list[str] = field(default_factory=list)
+
+    def fail(self, path: str, message: str) -> TreeFileError:
+        return TreeFileError(f"{path}: {message}", path=self.source, field=path)
+
+    def check(self) -> None:
+        for g in self.tree_file.services.at:
+            if g not in self.tree_file.granularities:
+                raise self.fail(
+                    f"services.at.{g.value}",
+                    f"granularity {g.value!r} is not in the file's granularities "
+                    f"({', '.join(x.value for x in self.tree_file.granularities)})",
+                )
+        for name, node in self.tree_file.subtrees.items():
+            self.stack = [name]
+            self.node(node, f"subtrees.{name}")
+        self.stack = []
+        self.node(self.tree_file.root, "root")
+
+    def node(self, node: Node, path: str) -> None:
+        kind = node.kind
+        here = f"{path}.{kind}"
+        if node.sequence is not None or node.selector is not None:
+            body = node.sequence if node.sequence is not None else node.selector
+            assert isinstance(body, CompositeBody)
+            for i, child in enumerate(body.children):
+                self.node(child, f"{here}.children[{i}]")
+        elif node.parallel is not None:
+            for i, child in enumerate(node.parallel.children):
+                self.node(child, f"{here}.children[{i}]")
+        elif node.decorator is not None:
+            self.decorator(node, here)
+            self.node(node.decorator.child, f"{here}.child")
+        elif node.leaf is not None:
+            self.leaf(node, here)
+        elif node.subtree is not None:
+            self.subtree(node.subtree, here)
+        elif node.when is not None:
+            for g in node.when.granularity:
+                if g not in self.tree_file.granularities:
+                    raise self.fail(
+                        f"{here}.granularity",
+                        f"granularity {g.value!r} is not one of the file's granularities "
+                        f"({', '.join(x.value for x in self.tree_file.granularities)})",
+                    )
+            self.node(node.when.node, f"{here}.node")
+
+    def subtree(self, name: str, path: str) -> None:
+        if name not in self.tree_file.subtrees:
+            choices = ", ".join(self.tree_file.subtrees) or "none defined (add subtrees:)"
+            raise self.fail(path, f"unknown subtree {name!r}; choose from {choices}")
+        if name in self.stack:
+            cycle = " → ".join([*self.stack[self.stack.index(name) :], name])
+            raise self.fail(path, f"subtree cycle: {cycle}")
+
+    def decorator(self, node: Node, path: str) -> None:
+        body = node.decorator
+        assert body is not None
+        spec = DECORATORS.get(body.type)
+        if spec is None:
+            raise self.fail(
+                f"{path}.type",
+                f"unknown decorator {body.type!r}; choose from {', '.join(DECORATORS)}",
+            )
+        for pname, value in body.params.items():
+            if pname not in spec.params:
+                valid = ", ".join(spec.params) or "none (this decorator takes no parameters)"
+                raise self.fail(
+                    f"{path}.params.{pname}",
+                    f"unknown parameter {pname!r} of {body.type}; valid: {valid}",
+                )
+            ptype, _ = spec.params[pname]
+            choices = spec.choices.get(pname)
+            if choices is not None:
+                if value not in choices:
+                    raise self.fail(
+                        f"{path}.params.{pname}",
+                        f"{value!r}: choose from {', '.join(choices)}",
+                    )
+                continue
+            try:
+                _type_check(ptype, value, ptype.__name__)
+            except ValueError as exc:
+                raise self.fail(f"{path}.params.{pname}", str(exc)) from None
+        for pname, (_, default) in spec.params.items():
+            if default is REQUIRED and pname not in body.params:
+                raise self.fail(
+                    f"{path}.params", f"{body.type} needs parameter {pname!r} (missing)"
+                )
+
+    def leaf(self, node: Node, path: str) -> None:
+        body = node.leaf
+        assert body is not None
+        if body.type not in LEAVES:
+            raise self.fail(
+                f"{path}.type",
+                f"unknown leaf type {body.type!r}; registered: {', '.join(LEAVES.names())}",
+            )
+        spec = LEAVES.get(body.type)
+        for pname, value in body.params.items():
+            where = f"{path}.params.{pname}"
+            if pname not in spec.params:
+                valid = ", ".join(spec.params) or "none (this leaf takes no parameters)"
+                raise self.fail(
+                    where, f"unknown parameter {pname!r} of {spec.name}; valid: {valid}"
+                )
+            p = spec.params[pname]
+            try:
+                if p.node_type is not None:
+                    if not _is_node_ref(value) or not isinstance(value["ref"], str):
+                        raise ValueError(
+                            f"{spec.name}.{pname} takes a node: write {{ref: NodeName}} "
+                            f"(a {p.node_type.__name__} of this tree), got {value!r}"
+                        )
+                elif _is_config_ref(value):
+                    resolved = _config_value(value["config"], SapNavConfig())
+                    _type_check(p.annotation, resolved, p.type_name)
+                else:
+                    _type_check(p.annotation, value, p.type_name)
+            except ValueError as exc:
+                raise self.fail(where, str(exc)) from None
+        for pname, p in spec.params.items():
+            if p.required and pname not in body.params:
+                raise self.fail(
+                    f"{path}.params", f"{spec.name} needs parameter {pname!r} ({p.type_name})"
+                )
+
+
+def check_tree_file(tree_file: TreeFile, source: str = "<tree file>") -> None:
+    """Check leaf/decorator types, parameters, subtree names and granularities."""
+    _Checker(tree_file, source).check()
+
+
+# -- building -----------------------------------------------------------------------------
+@dataclass
+class _Builder:
+    tree_file: TreeFile
+    granularity: Granularity
+    config: SapNavConfig
+    source: str
+    named: dict[str, list[Behaviour]] = field(default_factory=dict)
+
+    def fail(self, path: str, message: str) -> TreeFileError:
+        return TreeFileError(f"{path}: {message}", path=self.source, field=path)
+
+    def name(self, text: str) -> str:
+        return text.replace(GRANULARITY_PLACEHOLDER, self.granularity.value)
+
+    def build(self, node: Node, path: str) -> Behaviour:
+        built = list(self.nodes(node, path))
+        if len(built) != 1:
+            raise self.fail(
+                path,
+                f"this node must exist at {self.granularity.value!r} but its `when` excludes "
+                "it there (a `when` may only sit among a composite's children)",
+            )
+        return built[0]
+
+    def children(self, nodes: list[Node], path: str) -> list[Behaviour]:
+        out: list[Behaviour] = []
+        for i, child in enumerate(nodes):
+            out.extend(self.nodes(child, f"{path}[{i}]"))
+        return out
+
+    def nodes(self, node: Node, path: str) -> Iterator[Behaviour]:
+        """The behaviours ``node`` stands for at this granularity (none for an unmet when)."""
+        here = f"{path}.{node.kind}"
+        result: Behaviour
+        if node.when is not None:
+            if self.granularity in node.when.granularity:
+                yield from self.nodes(node.when.node, f"{here}.node")
+            return
+        if node.subtree is not None:
+            yield from self.nodes(self.tree_file.subtrees[node.subtree], f"subtrees.{node.subtree}")
+            return
+        if node.sequence is not None:
+            body = node.sequence
+            result = py_trees.composites.Sequence(
+                name=self.name(body.name),
+                memory=body.memory,
+                children=self.children(body.children, f"{here}.children"),
+            )
+        elif node.selector is not None:
+            body = node.selector
+            result = py_trees.composites.Selector(
+                name=self.name(body.name),
+                memory=body.memory,
+                children=self.children(body.children, f"{here}.children"),
+            )
+        elif node.parallel is not None:
+            par = node.parallel
+            policy_cls = PARALLEL_POLICIES[par.policy]
+            policy = (
+                py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=par.synchronise)
+                if par.policy == "success_on_all"
+                else policy_cls()
+            )
+            result = py_trees.composites.Parallel(
+                name=self.name(par.name),
+                policy=policy,
+                children=self.children(par.children, f"{here}.children"),
+            )
+        elif node.decorator is not None:
+            dec = node.decorator
+            spec = DECORATORS[dec.type]
+            kwargs = {k: spec.convert(k, v) for k, v in dec.params.items()}
+            for pname, (_, default) in spec.params.items():
+                if pname not in kwargs and default is not REQUIRED:
+                    kwargs[pname] = spec.convert(pname, default)
+            child = self.build(dec.child, f"{here}.child")
+            result = spec.cls(name=self.name(dec.name or dec.type), child=child, **kwargs)
+        else:
+            assert node.leaf is not None
+            result = self.leaf(node, here)
+        self.named.setdefault(result.name, []).append(result)
+        yield result
+
+    def leaf(self, node: Node, path: str) -> Behaviour:
+        body = node.leaf
+        assert body is not None
+        spec: LeafSpec = LEAVES.get(body.type)
+        kwargs: dict[str, Any] = {}
+        for pname, value in body.params.items():
+            p = spec.params[pname]
+            where = f"{path}.params.{pname}"
+            if p.node_type is not None:
+                target = str(value["ref"])
+                found = self.named.get(target, [])
+                if not found:
+                    known = ", ".join(sorted(self.named)) or "none yet"
+                    raise self.fail(
+                        where,
+                        f"no node named {target!r} built before this one at "
+                        f"{self.granularity.value!r} (a ref must point to an earlier node); "
+                        f"built so far: {known}",
+                    )
+                if len(found) > 1:
+                    raise self.fail(where, f"{len(found)} nodes are named {target!r}")
+                if not isinstance(found[0], p.node_type):
+                    raise self.fail(
+                        where,
+                        f"{target!r} is a {type(found[0]).__name__}, not a {p.node_type.__name__}",
+                    )
+                kwargs[pname] = found[0]
+            elif _is_config_ref(value):
+                try:
+                    kwargs[pname] = _type_check(
+                        p.annotation, _config_value(value["config"], self.config), p.type_name
+                    )
+                except ValueError as exc:
+                    raise self.fail(where, str(exc)) from None
+            else:
+                kwargs[pname] = _type_check(p.annotation, value, p.type_name)
+        if body.name is not None:
+            kwargs["name"] = self.name(body.name)
+        try:
+            return spec.cls(**kwargs)
+        except (TypeError, ValueError) as exc:
+            raise self.fail(path, f"{spec.name}({kwargs}) failed: {exc}") from exc
+
+
+def build_from_file(
+    tree_file: TreeFile,
+    granularity: Granularity | str,
+    config: SapNavConfig | None = None,
+    *,
+    source: str | None = None,
+) -> Behaviour:
+    """A fresh tree from ``tree_file`` for ``granularity``."""
+    try:
+        g = Granularity(granularity)
+    except ValueError:
+        raise TreeError(
+            f"unknown granularity {granularity!r}; choose from "
+            f"{', '.join(x.value for x in Granularity)}"
+        ) from None
+    src = source or f"tree file {tree_file.name!r}"
+    if g not in tree_file.granularities:
+        raise TreeFileError(
+            f"tree {tree_file.name!r} does not support granularity {g.value!r}; it supports "
+            f"{', '.join(x.value for x in tree_file.granularities)}",
+            path=src,
+            field="granularities",
+        )
+    builder = _Builder(tree_file, g, config or SapNavConfig(), src)
+    return builder.build(tree_file.root, "root")
+
+
+def _qssr(spec: QSSRSpec | None) -> QSSRVariant | None:
+    return None if spec is None else QSSRVariant(spec.segmentation, spec.snapshots, spec.field)
+
+
+def _avv(spec: AVVSpec | None) -> AVVVariant | None:
+    return None if spec is None else AVVVariant(spec.se, spec.vs, spec.tv)
+
+
+def file_services(tree_file: TreeFile) -> Callable[[Granularity], ServiceSpec]:
+    """``services(granularity)`` of a tree file, as :func:`register_tree` expects."""
+
+    def services(g: Granularity) -> ServiceSpec:
+        s = tree_file.services
+        qssr, avv = s.qssr, s.avv
+        override = s.at.get(Granularity(g))
+        if override is not None:
+            if "qssr" in override.model_fields_set:
+                qssr = override.qssr
+            if "avv" in override.model_fields_set:
+                avv = override.avv
+        return ServiceSpec(qssr=_qssr(qssr), avv=_avv(avv))
+
+    return services
+
+
+def register_tree_file(
+    path: str | Path | TreeFile, name: str | None = None, *, replace: bool = False
+) -> str:
+    """Register a tree file under its ``name`` (or ``name``) with its services.
+
+    Then ``NavAgent(name, ...)``, ``build_tree(name, ...)``, ``sapnav run --tree`` and the
+    bench can use it. Registering over an existing tree (e.g. a built-in) needs
+    ``replace=True``. Returns the registered name.
+    """
+    if isinstance(path, TreeFile):
+        tree_file, source = path, f"tree file {path.name!r}"
+    else:
+        tree_file, source = load_tree_file(path), str(path)
+    key = name or tree_file.name
+    if key in tree_names() and not replace:
+        raise TreeError(
+            f"a tree named {key!r} is already registered; pass name=... or replace=True"
+        )
+
+    def builder(g: Granularity, c: SapNavConfig) -> Behaviour:
+        return build_from_file(tree_file, g, c, source=source)
+
+    register_tree(key, builder, tree_file.description, services=file_services(tree_file))
+    log.info("registered tree %r from %s", key, source)
+    return key
+
+
+def node_path_names(root: Behaviour) -> list[str]:
+    """Every node's name in depth-first order (a quick structural fingerprint)."""
+    return [n.name for n in root.iterate()]
+
+
+__all__ = [
+    "DATA_DIR",
+    "build_from_file",
+    "check_tree_file",
+    "file_services",
+    "format_loc",
+    "load_tree_file",
+    "loads_tree_file",
+    "register_tree_file",
+    "shipped_tree_file",
+    "shipped_tree_files",
+]
