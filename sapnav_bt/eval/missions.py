@@ -25,10 +25,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
 from ..core.config import SapNavConfig
-from ..core.errors import FileFormatError, SapNavError, format_pydantic_error
+from ..core.errors import FileFormatError, SapNavError
+from ..core.records import read_records, validate_records
 from ..core.types import Episode, EpisodeResult, Goal, Granularity, HouseRef, Observation, Pose
 from ..trees.agent import NavAgent
 from .metrics import aggregate
@@ -235,69 +236,25 @@ def save_missions(missions: Sequence[Mission], path: str | Path) -> Path:
 def load_missions(path: str | Path) -> list[Mission]:
     """Read and validate a mission file; ``MissionFileError`` names the file and the field."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise MissionFileError(f"cannot read: {exc.strerror}", path=str(p)) from exc
-    records: list[tuple[str, Any]] = []
-    suffix = p.suffix.lower()
-    if suffix == ".jsonl":
-        for i, line in enumerate(text.splitlines(), start=1):
-            if not line.strip():
-                continue
-            try:
-                records.append((f"line {i}", json.loads(line)))
-            except json.JSONDecodeError as exc:
-                raise MissionFileError(f"line {i}: not valid JSON: {exc}", path=str(p)) from exc
-    elif suffix == ".json":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise MissionFileError(f"not valid JSON: {exc}", path=str(p)) from exc
-        if isinstance(data, dict):
-            fmt = data.get("format", MISSION_FORMAT)
-            if fmt != MISSION_FORMAT:
-                raise MissionFileError(
-                    f"expected format {MISSION_FORMAT!r}, got {fmt!r}", path=str(p), field="format"
-                )
-            version = data.get("version", MISSION_FORMAT_VERSION)
-            if version != MISSION_FORMAT_VERSION:
-                raise MissionFileError(
-                    f"unsupported version {version!r} (this reader knows {MISSION_FORMAT_VERSION})",
-                    path=str(p),
-                    field="version",
-                )
-            items = data.get("missions")
-        else:
-            items = data
-        if not isinstance(items, list):
+
+    def header(data: dict[str, Any]) -> None:
+        fmt = data.get("format", MISSION_FORMAT)
+        if fmt != MISSION_FORMAT:
             raise MissionFileError(
-                "expected a list of missions or {'missions': [...]}", path=str(p), field="missions"
+                f"expected format {MISSION_FORMAT!r}, got {fmt!r}", path=str(p), field="format"
             )
-        records = [(f"missions.{i}", item) for i, item in enumerate(items)]
-    else:
-        raise MissionFileError("unknown extension; use .json or .jsonl", path=str(p))
-    out: list[Mission] = []
-    ids: set[str] = set()
-    for where, rec in records:
-        try:
-            mission = Mission.model_validate(rec)
-        except ValidationError as exc:
-            errs = exc.errors()
-            loc = ".".join(str(x) for x in errs[0]["loc"]) if errs else ""
-            field = f"{where}.{loc}" if loc else where
+        version = data.get("version", MISSION_FORMAT_VERSION)
+        if version != MISSION_FORMAT_VERSION:
             raise MissionFileError(
-                f"{where}: {format_pydantic_error(exc)}", path=str(p), field=field
-            ) from exc
-        if mission.mission_id in ids:
-            raise MissionFileError(
-                f"{where}: duplicate mission_id {mission.mission_id!r}",
+                f"unsupported version {version!r} (this reader knows {MISSION_FORMAT_VERSION})",
                 path=str(p),
-                field=f"{where}.mission_id",
+                field="version",
             )
-        ids.add(mission.mission_id)
-        out.append(mission)
-    return out
+
+    records = read_records(p, "missions", MissionFileError, check_header=header)
+    return validate_records(
+        records, Mission, lambda m: m.mission_id, MissionFileError, p, "mission_id"
+    )
 
 
 # -- running ---------------------------------------------------------------------------------

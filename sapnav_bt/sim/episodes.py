@@ -27,10 +27,10 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from pydantic import ValidationError
 
 from ..core.config import SapNavConfig
-from ..core.errors import EpisodeFileError, format_pydantic_error
+from ..core.errors import EpisodeFileError
+from ..core.records import read_records, validate_records
 from ..core.types import AttributeSpec, Episode, Goal, Granularity, HouseRef, Pose
 from .house import House, HouseObject
 from .navgrid import NavGrid
@@ -508,49 +508,10 @@ def save_episodes(episodes: Sequence[Episode], path: str | Path) -> Path:
 
 def load_episodes(path: str | Path) -> list[Episode]:
     """Read an episode file written by :func:`save_episodes` (or by hand), validated."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise EpisodeFileError(f"cannot read: {exc.strerror}", path=str(p)) from exc
-    records: list[tuple[str, Any]] = []
-    if p.suffix.lower() == ".jsonl":
-        for i, line in enumerate(text.splitlines(), start=1):
-            if not line.strip():
-                continue
-            try:
-                records.append((f"line {i}", json.loads(line)))
-            except json.JSONDecodeError as exc:
-                raise EpisodeFileError(f"line {i}: not valid JSON: {exc}", path=str(p)) from exc
-    elif p.suffix.lower() == ".json":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise EpisodeFileError(f"not valid JSON: {exc}", path=str(p)) from exc
-        items = data.get("episodes") if isinstance(data, dict) else data
-        if not isinstance(items, list):
-            raise EpisodeFileError(
-                "expected a list of episodes or {'episodes': [...]}", path=str(p), field="episodes"
-            )
-        records = [(f"episodes.{i}", item) for i, item in enumerate(items)]
-    else:
-        raise EpisodeFileError("unknown extension; use .json or .jsonl", path=str(p))
-    out: list[Episode] = []
-    ids: set[str] = set()
-    for where, rec in records:
-        try:
-            ep = Episode.model_validate(rec)
-        except ValidationError as exc:
-            raise EpisodeFileError(
-                f"{where}: {format_pydantic_error(exc)}", path=str(p), field=where
-            ) from exc
-        if ep.episode_id in ids:
-            raise EpisodeFileError(
-                f"{where}: duplicate episode_id {ep.episode_id!r}", path=str(p), field=where
-            )
-        ids.add(ep.episode_id)
-        out.append(ep)
-    return out
+    records = read_records(path, "episodes", EpisodeFileError)
+    return validate_records(
+        records, Episode, lambda e: e.episode_id, EpisodeFileError, path, "episode_id"
+    )
 
 
 # -- episodes from a free instruction ------------------------------------------------------
