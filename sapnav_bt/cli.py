@@ -210,6 +210,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .trees.agent import NavAgent
     from .trees.builders import tree_names
 
+    if args.tree.endswith((".yaml", ".yml")):
+        from .trees.files import register_tree_file
+
+        args.tree = register_tree_file(args.tree, name=args.tree, replace=True)
     if args.tree not in tree_names():
         raise SapNavError(
             f"--tree: unknown tree {args.tree!r}; choose from {', '.join(tree_names())}"
@@ -483,7 +487,9 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="start pose x,y,yaw for --instruction (default: drawn)",
     )
-    r.add_argument("--tree", default="vlfm", help="tree name (sapnav tree list)")
+    r.add_argument(
+        "--tree", default="vlfm", help="tree name (sapnav tree list) or a tree file (.yaml)"
+    )
     r.add_argument(
         "--profile",
         default="realistic",

@@ -107,3 +107,13 @@ def test_run_with_free_instruction(tmp_path: Path, capsys: pytest.CaptureFixture
     assert rc == 0
     assert "go to the couch" in capsys.readouterr().out
     assert main(["run", "--house", "0", "--instruction", "find the piano"]) == 2
+
+
+def test_run_a_tree_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from sapnav_bt.trees.files import shipped_tree_file
+
+    cfg = tmp_path / "small.yaml"
+    cfg.write_text(SMALL + "agent:\n  max_steps: 20\n")
+    path = str(shipped_tree_file("sapnav"))
+    assert main(["run", "--tree", path, "--house", "0", "--config", str(cfg)]) == 0
+    assert "success:" in capsys.readouterr().out
