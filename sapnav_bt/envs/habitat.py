@@ -29,6 +29,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ..core.errors import ObservationError, SapNavError, SimulationError
+from ..core.sanitize import sanitize_observation
 from ..core.types import Action, Episode, Intrinsics, Observation, Pose, wrap_angle
 from ..eval.datasets.common import habitat_quat_to_yaw, habitat_to_world
 
@@ -131,6 +132,10 @@ class ObservationConverter:
     normalised (``depth_normalized``: metres = ``min + d·(max − min)``) or metric; a habitat
     depth of 0 (no reading / nearer than ``min``) stays 0, our "invalid".  The images must have
     the intrinsics' size.  Anything else raises :class:`ObservationError` naming the field.
+
+    ``sanitize=True`` (what :class:`HabitatEnv` uses) first applies
+    :func:`~sapnav_bt.core.sanitize.sanitize_observation`: NaN / inf / negative depth → 0,
+    logged, and a pose more than ``max_jump_m`` from ``previous_pose`` logged as a warning.
     """
 
     def __init__(
@@ -139,9 +144,14 @@ class ObservationConverter:
         depth_normalized: bool = True,
         min_depth: float = 0.5,
         max_depth: float = 5.0,
+        *,
+        sanitize: bool = False,
+        max_jump_m: float = 1.0,
     ) -> None:
         if max_depth <= min_depth:
             raise ValueError("max_depth must exceed min_depth")
+        self.sanitize = sanitize
+        self.max_jump_m = max_jump_m
         self.intrinsics = intrinsics
         self.depth_normalized = depth_normalized
         self.min_depth = float(min_depth)
@@ -168,7 +178,9 @@ class ObservationConverter:
             d[invalid] = 0.0
         return d
 
-    def convert(self, obs: Mapping[str, Any], step: int, pose: Pose) -> Observation:
+    def convert(
+        self, obs: Mapping[str, Any], step: int, pose: Pose, previous_pose: Pose | None = None
+    ) -> Observation:
         """One observation dict as an :class:`Observation` at ``step`` and ``pose``."""
         for key in ("rgb", "depth"):
             if key not in obs:
@@ -177,6 +189,8 @@ class ObservationConverter:
         if isinstance(rgb, np.ndarray) and rgb.ndim == 3 and rgb.shape[2] == 4:
             rgb = np.ascontiguousarray(rgb[..., :3])
         depth = self.depth_metres(obs["depth"])
+        if self.sanitize:
+            rgb, depth, _ = sanitize_observation(rgb, depth, pose, previous_pose, self.max_jump_m)
         out = Observation(rgb=rgb, depth=depth, pose=pose, step=step)
         want = (self.intrinsics.height, self.intrinsics.width)
         if out.shape != want:
@@ -287,7 +301,9 @@ class HabitatEnv:
             self.config.depth_normalized,
             self.config.min_depth,
             self.config.max_depth,
+            sanitize=True,
         )
+        self._last_pose: Pose | None = None
         self.episode: Episode | None = None
         self.stop_called = False
         self._steps = 0
@@ -382,7 +398,8 @@ class HabitatEnv:
         if self._last_position is not None and len(self._last_position) == len(here):
             self._path_length += math.dist(self._last_position, here)
         self._last_position = here
-        return self.converter.convert(obs, self._steps, pose)
+        previous, self._last_pose = self._last_pose, pose
+        return self.converter.convert(obs, self._steps, pose, previous)
 
     def reset(self, episode: Episode) -> Observation:
         """Select ``episode`` in habitat, reset, and return the step-0 observation."""
@@ -392,6 +409,7 @@ class HabitatEnv:
         self._steps = 0
         self._path_length = 0.0
         self._last_position = None
+        self._last_pose = None
         self._last_metrics = {}
         obs = self._env.reset()
         log.debug("habitat reset: %s", episode.episode_id)

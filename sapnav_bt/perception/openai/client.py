@@ -38,6 +38,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from ...core.errors import ModelServerError, format_pydantic_error
+from .breaker import CircuitBreaker, breaker_for
 
 log = logging.getLogger(__name__)
 
@@ -182,8 +183,11 @@ class ChatClient:
         on_usage: UsageCallback | None = None,
         rng: random.Random | None = None,
         sleep: Callable[[float], None] = time.sleep,
+        breaker: CircuitBreaker | None = None,
     ) -> None:
         self.config = config
+        # One breaker per endpoint, shared by every client in the process (breaker.py).
+        self.breaker = breaker if breaker is not None else breaker_for(config.chat_url)
         self.on_usage = on_usage
         self._rng = rng if rng is not None else random.Random()
         self._sleep = sleep
@@ -289,9 +293,15 @@ class ChatClient:
         """POST with transport retries; ``ModelServerError`` once they are spent."""
         attempts = self.config.max_retries + 1
         last = ""
+        self.breaker.before_request()  # CircuitOpenError: the endpoint is not contacted
         for attempt in range(attempts):
             try:
-                return self._post(body)
+                envelope = self._post(body)
+                self.breaker.record_success()
+                return envelope
+            except ModelServerError:
+                self.breaker.record_success()  # refused or oversized: the server is up
+                raise
             except _RetryableError as fault:
                 last = str(fault)
                 if attempt + 1 >= attempts:
@@ -307,6 +317,10 @@ class ChatClient:
                     delay,
                 )
                 self._sleep(delay)
+            except Exception:
+                self.breaker.record_failure()  # never leave a half-open trial dangling
+                raise
+        self.breaker.record_failure()
         raise ModelServerError(
             f"{self.config.chat_url}: query {query!r} failed after {attempts} attempt(s); "
             f"last failure: {last}"

@@ -1,0 +1,124 @@
+"""Killing ``sapnav bench`` at an arbitrary moment and resuming loses and duplicates nothing.
+
+A real subprocess runs ``sapnav bench --suite smoke --variants vlfm --workers 1``; it is
+SIGKILLed as soon as ``results.jsonl`` holds at least two lines (so mid-episode, possibly
+mid-write), then rerun with ``--resume``.  The final results must equal, record for record
+(minus ``wall_time_s``), those of an uninterrupted run: no line lost, none duplicated, every
+line valid JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from sapnav_bt.eval.bench import read_results, run_bench
+from sapnav_bt.eval.suites import get_suite, suite_episodes
+
+SAPNAV = Path(sys.executable).with_name("sapnav")
+
+
+def _cmd(out: Path, *extra: str) -> list[str]:
+    exe = [str(SAPNAV)] if SAPNAV.is_file() else [sys.executable, "-m", "sapnav_bt.cli"]
+    return [
+        *exe,
+        "bench",
+        "--suite",
+        "smoke",
+        "--variants",
+        "vlfm",
+        "--workers",
+        "1",
+        "--out",
+        str(out),
+        "--quiet",
+        *extra,
+    ]
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    env.update(MPLBACKEND="Agg", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+    return env
+
+
+def _lines(path: Path) -> int:
+    try:
+        return path.read_bytes().count(b"\n")
+    except OSError:
+        return 0
+
+
+def _comparable(records: list[dict[str, Any]]) -> dict[tuple[str, str], str]:
+    return {
+        (r["variant"], r["episode_id"]): json.dumps(
+            {k: v for k, v in r.items() if k != "wall_time_s"}, sort_keys=True
+        )
+        for r in records
+    }
+
+
+def test_sigkill_mid_run_then_resume_matches_uninterrupted(tmp_path: Path) -> None:
+    killed = tmp_path / "killed"
+    results = killed / "results.jsonl"
+    proc = subprocess.Popen(
+        _cmd(killed), env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+    )
+    try:
+        deadline = time.monotonic() + 240
+        while _lines(results) < 2:
+            if proc.poll() is not None:
+                pytest.fail(f"bench ended before the kill: {proc.stderr.read()!r}")  # type: ignore[union-attr]
+            if time.monotonic() > deadline:
+                pytest.fail("bench wrote fewer than 2 results in 240 s")
+            time.sleep(0.05)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        if proc.stderr is not None:
+            proc.stderr.close()
+    assert proc.returncode == -signal.SIGKILL
+    before, _ = read_results(results)
+    assert 2 <= len(before) < 8, "the kill must land mid-run"
+
+    done = subprocess.run(
+        _cmd(killed, "--resume"), env=_env(), capture_output=True, text=True, timeout=400
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert f"skipped {len(before)} already done" in done.stdout
+
+    text = results.read_text(encoding="utf-8")
+    after = [json.loads(line) for line in text.splitlines()]  # every line valid JSON
+    keys = [(r["variant"], r["episode_id"]) for r in after]
+    assert len(keys) == len(set(keys)) == 8, "nothing lost, nothing duplicated"
+
+    # the uninterrupted reference, run exactly as the CLI runs it
+    suite = get_suite("smoke")
+    ref_dir = tmp_path / "ref"
+    episodes = suite_episodes(suite, ref_dir)
+    ref = run_bench(
+        episodes,
+        ["vlfm"],
+        "realistic",
+        ref_dir,
+        config=suite.config(),
+        suite=f"{suite.name}@v{suite.version}",
+        quiet=True,
+        plots=False,
+    )
+    ref_records, bad = read_results(ref.results_path)
+    assert bad == 0
+    assert _comparable(after) == _comparable(ref_records)
+    summary = json.loads((killed / "summary.json").read_text())
+    assert summary["by_variant"]["vlfm"]["all"]["episodes"] == 8
