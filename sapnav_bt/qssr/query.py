@@ -138,12 +138,21 @@ class SpatialQuery:
         self._verdicts: dict[tuple[Hashable, ...], QueryVerdict] = {}
 
     # -- rooms ---------------------------------------------------------------------------
-    def room_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike, ring_m: float = 0.6) -> int:
+    def room_of(
+        self,
+        rows: npt.ArrayLike,
+        cols: npt.ArrayLike,
+        ring_m: float = 0.6,
+        wall_height: float = 1.5,
+    ) -> int:
         """The room holding most of the footprint's cells (−1: none, or no segmentation).
 
         An object's own cells are obstacles, so rooms (which partition free space) rarely
-        cover them: when none of the footprint is labelled, the room that labels most cells
-        of the nearest ring around it (growing up to ``ring_m``) is the object's room.
+        cover them. Then the footprint is grown outward — through free cells and low
+        furniture, never through tall obstacles (walls: height-map height ≥ ``wall_height``)
+        — until it reaches labelled cells (at most ``ring_m``); the room labelling most of
+        them is the object's room. Growing through walls would hand an object standing
+        against a wall to the room behind it.
         """
         if self.maps is None or ROOM_ID_LAYER not in self.maps:
             return -1
@@ -156,16 +165,25 @@ class SpatialQuery:
         ids = ids[ids >= 0]
         if ids.size == 0 and r.size:
             spec = self.maps.spec
-            max_ring = max(1, math.ceil(ring_m / spec.resolution))
-            pad = max_ring + 1
+            steps = max(1, math.ceil(ring_m / spec.resolution))
+            pad = steps + 1
             r0, r1 = max(int(r.min()) - pad, 0), min(int(r.max()) + pad + 1, spec.rows)
             c0, c1 = max(int(c.min()) - pad, 0), min(int(c.max()) + pad + 1, spec.cols)
             sub = layer[r0:r1, c0:c1]
-            fp = np.zeros(sub.shape, dtype=np.uint8)
-            fp[r - r0, c - c0] = 1
-            for ring in range(2, max_ring + 1, 2):
-                grown = cv2.dilate(fp, np.ones((2 * ring + 1, 2 * ring + 1), np.uint8)) > 0
-                ids = sub[grown].astype(np.int64)
+            passable = np.ones(sub.shape, dtype=bool)
+            if "obstacle" in self.maps and "height" in self.maps:
+                tall = self.maps["height"][r0:r1, c0:c1] >= wall_height
+                passable = ~(self.maps["obstacle"][r0:r1, c0:c1] & tall)
+            grown = np.zeros(sub.shape, dtype=np.uint8)
+            grown[r - r0, c - c0] = 1
+            kernel = np.ones((3, 3), np.uint8)
+            for _ in range(steps):
+                nxt = (cv2.dilate(grown, kernel) > 0) & passable
+                nxt[r - r0, c - c0] = True
+                if not (nxt & ~(grown > 0)).any():
+                    break
+                grown = nxt.astype(np.uint8)
+                ids = sub[grown > 0].astype(np.int64)
                 ids = ids[ids >= 0]
                 if ids.size:
                     break
