@@ -67,24 +67,6 @@ F64 = npt.NDArray[np.float64]
 #: Blackboard keys whose changes are logged to ``blackboard`` (plus growth of ``events``).
 WATCHED_KEYS = ("candidate", "accepted", "frontier", "stop_reason", "goal")
 
-_PALETTE: tuple[tuple[int, int, int], ...] = (
-    (230, 25, 75),
-    (60, 180, 75),
-    (255, 225, 25),
-    (0, 130, 200),
-    (245, 130, 48),
-    (145, 30, 180),
-    (70, 240, 240),
-    (240, 50, 230),
-    (210, 245, 60),
-    (250, 190, 212),
-    (0, 128, 128),
-    (170, 110, 40),
-    (128, 0, 0),
-    (170, 255, 195),
-    (128, 128, 0),
-    (0, 0, 128),
-)
 _GREY = (128, 128, 128)
 # Occupancy colours: unknown, explored (not navigable), navigable, obstacle.
 _OCC_UNKNOWN = (70, 70, 70)
@@ -100,7 +82,7 @@ _REPR_MAX = 200
 
 def label_colour(label: str) -> tuple[int, int, int]:
     """A colour per class label, stable across steps, runs and machines (CRC32 of the label)."""
-    return _PALETTE[zlib.crc32(label.encode("utf-8")) % len(_PALETTE)]
+    return qa.PALETTE[zlib.crc32(label.encode("utf-8")) % len(qa.PALETTE)]
 
 
 def _short(value: object) -> str:
