@@ -62,7 +62,7 @@ class _Strict(BaseModel):
                 if key not in valid:
                     raise PydanticCustomError(
                         "unknown_key",
-                        "unknown key {key!r}; valid keys: {choices}",
+                        "unknown key '{key}'; valid keys: {choices}",
                         {"key": str(key), "choices": ", ".join(valid)},
                     )
         return data
@@ -177,7 +177,7 @@ class Node(_Strict):
             if key not in NODE_KINDS:
                 raise PydanticCustomError(
                     "unknown_key",
-                    "unknown node kind {key!r}; choose from {choices}",
+                    "unknown node kind '{key}'; choose from {choices}",
                     {"key": str(key), "choices": ", ".join(NODE_KINDS)},
                 )
         if len(data) != 1:
@@ -189,6 +189,13 @@ class Node(_Strict):
                     "keys": ", ".join(map(str, data)) or "none",
                     "choices": ", ".join(NODE_KINDS),
                 },
+            )
+        ((key, value),) = data.items()
+        if value is None:
+            raise PydanticCustomError(
+                "node_empty",
+                "node kind '{key}' needs a value (got nothing)",
+                {"key": str(key)},
             )
         return data
 
