@@ -11,24 +11,11 @@ from __future__ import annotations
 import heapq
 import itertools
 import math
-from typing import Protocol
 
 import numpy as np
 
 from ..core.types import Action, Episode, Observation
 from ..sim.env import SimEnv
-
-
-class Agent(Protocol):
-    """Anything that maps observations to actions, one episode at a time."""
-
-    def reset(self, episode: Episode) -> None:
-        """Prepare for a new episode."""
-        ...
-
-    def act(self, observation: Observation) -> Action:
-        """The action for this step."""
-        ...
 
 
 class OracleAgent:
