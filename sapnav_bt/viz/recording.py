@@ -90,6 +90,19 @@ def _short(value: object) -> str:
     return text if len(text) <= _REPR_MAX else text[: _REPR_MAX - 1] + "…"
 
 
+def _log_map_png(rec: rr.RecordingStream, path: str, image: npt.NDArray[np.uint8]) -> None:
+    """Log a map layer as a lossless PNG, drawn with nearest-neighbour magnification."""
+    rec.log(
+        path,
+        rr.EncodedImage(
+            contents=_png(image),
+            media_type="image/png",
+            magnification_filter=rr.components.MagnificationFilter.Nearest,
+            draw_order=0.0,
+        ),
+    )
+
+
 def _png(rgb: U8) -> bytes:
     ok, buf = cv2.imencode(".png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
     if not ok:  # pragma: no cover - cv2 encodes any uint8 image
@@ -418,44 +431,19 @@ class EpisodeRecorder:
         occ[layer("explored")] = _OCC_EXPLORED
         occ[layer("navigable")] = _OCC_NAVIGABLE
         occ[layer("obstacle")] = _OCC_OBSTACLE
-        nearest = rr.components.MagnificationFilter.Nearest
-        rec.log(
-            "map/occupancy",
-            rr.EncodedImage(
-                contents=_png(occ),
-                media_type="image/png",
-                magnification_filter=nearest,
-                draw_order=0.0,
-            ),
-        )
+        _log_map_png(rec, "map/occupancy", occ)
         value_range = (0.0, 0.0)
         if "value" in m and "value_conf" in m:
             val = layer("value")
             val2 = val[..., 0] if val.ndim == 3 else val
             img, value_range = _colourise(val2, layer("value_conf") > 0, cv2.COLORMAP_VIRIDIS)
-            rec.log(
-                "map/value",
-                rr.EncodedImage(
-                    contents=_png(img),
-                    media_type="image/png",
-                    magnification_filter=nearest,
-                    draw_order=0.0,
-                ),
-            )
+            _log_map_png(rec, "map/value", img)
         height_range = (0.0, 0.0)
         if "height" in m and "height_known" in m:
             img, height_range = _colourise(
                 layer("height"), layer("height_known").astype(bool), cv2.COLORMAP_TURBO
             )
-            rec.log(
-                "map/height",
-                rr.EncodedImage(
-                    contents=_png(img),
-                    media_type="image/png",
-                    magnification_filter=nearest,
-                    draw_order=0.0,
-                ),
-            )
+            _log_map_png(rec, "map/height", img)
         rec.log(
             "map/spec",
             rr.TextDocument(
