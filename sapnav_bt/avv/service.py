@@ -24,10 +24,12 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..core.config import SapNavConfig
-from ..core.types import Observation, Pose
+from ..core.errors import PerceptionError, PlanningError
+from ..core.types import Action, Observation, Pose
 from ..mapping.object_map import ObjectCandidate
 from ..mapping.world import WorldModel
 from ..perception.answers import Detection
+from ..perception.protocols import PerceptionPort
 from .retry import RepositionState
 from .viewpoints import ViewpointChoice, ViewpointSelector
 
@@ -56,6 +58,21 @@ class VerificationView:
     observation: Observation
     detection: Detection
     score: int | None = None
+
+
+@dataclass(frozen=True)
+class SufficiencyResult:
+    """One sufficiency evaluation as the ``SufficiencyCheck`` leaf reports it.
+
+    ``view`` is set when ``s ≥ τ`` (verify with it); ``score`` is ``None`` when nothing was
+    scored (a reposition is in progress, or the candidate is not in view); ``note`` says why
+    (for the leaf's feedback and the episode's events).
+    """
+
+    sufficient: bool
+    score: int | None
+    view: VerificationView | None
+    note: str
 
 
 @dataclass
@@ -88,16 +105,134 @@ class AVV:
         self._states: dict[int, RepositionState] = {}
         self.logs: dict[int, CandidateLog] = {}
         self.last_choice: ViewpointChoice | None = None
-        self.move_steps: dict[int, int] = {}
-        self.tried: dict[int, list[tuple[float, float]]] = {}
-        self.facing: dict[int, bool] = {}
+        self._move_steps: dict[int, int] = {}
+        self._tried: dict[int, list[tuple[float, float]]] = {}
+
+    def reset_goal(self) -> None:
+        """Forget every per-candidate state (a new goal of a mission keeps the maps)."""
+        self._states.clear()
+        self.logs.clear()
+        self.last_choice = None
+        self._move_steps.clear()
+        self._tried.clear()
 
     def state(self, candidate_id: int) -> RepositionState:
-        """The reposition state of a candidate (created on first use)."""
+        """The reposition state of a candidate (created on first use).
+
+        The number of attempts is the tree's business (the ``RepositionAttempts`` node's
+        ``attempts``); the state only counts them, so its own limit is never the binding one.
+        """
         if candidate_id not in self._states:
-            max_rep = self.config.avv.max_repositions if self.variant.se else 1
-            self._states[candidate_id] = RepositionState(max_rep, tau=self.tau)
+            self._states[candidate_id] = RepositionState(1_000_000, tau=self.tau)
         return self._states[candidate_id]
+
+    # -- the reposition loop (driven by the AVV leaves) --------------------------------
+    def attempts(self, candidate_id: int) -> int:
+        """Repositions started for a candidate so far."""
+        st = self._states.get(candidate_id)
+        return st.attempts if st is not None else 0
+
+    def repositioning(self, candidate_id: int) -> bool:
+        """Whether a reposition toward ``v*`` is under way for a candidate."""
+        st = self._states.get(candidate_id)
+        return st is not None and st.moving
+
+    def evaluate(
+        self,
+        candidate_id: int,
+        cand: ObjectCandidate,
+        obs: Observation,
+        perception: PerceptionPort,
+    ) -> SufficiencyResult:
+        """Score the current view of a candidate: ``s`` = visibility + perspective (2..10).
+
+        Nothing is scored while a reposition is under way. A candidate not detected in this
+        frame is not sent to the model; the first time (nothing scored yet for it) it is
+        recorded as ``s = 2`` with its best stored view, so the best-``s`` fallback has a
+        view to use. An unanswerable model call counts as insufficient (``s = 2``).
+        """
+        state = self.state(candidate_id)
+        if state.moving:
+            return SufficiencyResult(False, None, None, "repositioning")
+        view = self.current_view(candidate_id, obs)
+        if view is None:
+            if state.last_score is None:
+                state.record(2, obs, self.fallback_view(cand))
+                self.log(candidate_id).scores.append(2)
+            return SufficiencyResult(False, None, None, "candidate not in view")
+        note = ""
+        try:
+            s = int(perception.score_sufficiency(obs, view.detection).score)
+        except PerceptionError as exc:
+            s = 2
+            note = f"sufficiency could not be answered ({exc}); counted as insufficient"
+        view.score = s
+        state.record(s, obs, view)
+        self.log(candidate_id).scores.append(s)
+        ok = s >= self.tau
+        return SufficiencyResult(ok, s, view if ok else None, note or f"s = {s} (τ = {self.tau})")
+
+    def begin_reposition(
+        self, candidate_id: int, cand: ObjectCandidate, pose: Pose
+    ) -> ViewpointChoice | None:
+        """Choose ``v*`` and start one reposition toward it (one attempt); ``None`` when no
+        viewpoint is valid (then nothing is counted)."""
+        choice = self.choose_viewpoint(cand, pose)
+        if choice is None:
+            return None
+        self.state(candidate_id).start_reposition(choice)
+        self.log(candidate_id).repositions += 1
+        self._move_steps[candidate_id] = 0
+        return choice
+
+    def reposition_step(
+        self, candidate_id: int, cand: ObjectCandidate, pose: Pose
+    ) -> Action | None:
+        """The next action of the reposition under way, or ``None`` once it has ended.
+
+        Walks to ``v*`` and turns to face the candidate; gives up (and counts the attempt as
+        arrived) after ``reposition_max_steps`` steps or when ``v*`` cannot be planned to.
+        """
+        state = self.state(candidate_id)
+        choice = state.target
+        assert isinstance(choice, ViewpointChoice)
+        self._move_steps[candidate_id] = self._move_steps.get(candidate_id, 0) + 1
+        give_up = self._move_steps[candidate_id] > self.config.avv.reposition_max_steps
+        action = None
+        if not give_up:
+            try:
+                action = self.world.step_toward(
+                    pose,
+                    [choice.best],
+                    tolerance=0.15,
+                    goal_key=("viewpoint", candidate_id, state.attempts),
+                )
+            except PlanningError:
+                give_up = True
+        if action is not None:
+            return action
+        turn = self.world.face(pose, cand.centre)
+        if turn is not None and not give_up:
+            return turn
+        state.arrived()
+        return None
+
+    def record_verdict(self, candidate_id: int, accepted: bool, reason: str = "") -> None:
+        """Remember a candidate's verification verdict (diagnostics)."""
+        entry = self.log(candidate_id)
+        entry.verdict = accepted
+        if reason:
+            entry.reason = reason
+
+    def best_view(self, candidate_id: int, cand: ObjectCandidate) -> VerificationView | None:
+        """The view with the highest ``s`` so far, else the candidate's best stored view."""
+        st = self._states.get(candidate_id)
+        view = None
+        if st is not None and st.history:
+            view = st.best()[2]
+        if not isinstance(view, VerificationView):
+            view = self.fallback_view(cand)
+        return view
 
     def log(self, candidate_id: int) -> CandidateLog:
         """The diagnostics record of a candidate."""
@@ -131,7 +266,7 @@ class AVV:
         if choice is None:
             self.last_choice = None
             return None
-        tried = [*self.tried.get(cand.id, []), (pose.x, pose.y)]
+        tried = [*self._tried.get(cand.id, []), (pose.x, pose.y)]
         pts = choice.points
         ok = choice.kept & np.isfinite(choice.objective)
         for tx, ty in tried:
@@ -150,13 +285,9 @@ class AVV:
             best_visibility=float(choice.visibility[i]),
             yaw=yaw,
         )
-        self.tried.setdefault(cand.id, []).append((bx, by))
+        self._tried.setdefault(cand.id, []).append((bx, by))
         self.last_choice = choice
         return choice
-
-    def repositions(self) -> dict[int, int]:
-        """Repositions started per candidate."""
-        return {cid: st.attempts for cid, st in self._states.items()}
 
 
 def vfov_of(width: int, height: int, hfov_deg: float) -> float:

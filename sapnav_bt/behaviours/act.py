@@ -19,7 +19,8 @@ class Approach(SapNavBehaviour):
     FAILURE when the candidate is gone or unreachable (it is then blacklisted).
     """
 
-    READS: ClassVar[tuple[str, ...]] = ("observation", "world", "config", "candidate", "accepted")
+    PORTS: ClassVar[tuple[str, ...]] = ("world",)
+    READS: ClassVar[tuple[str, ...]] = ("observation", "config", "candidate", "accepted")
     WRITES: ClassVar[tuple[str, ...]] = ("stop_reason", "events")
     ACTS = True
 
@@ -32,14 +33,13 @@ class Approach(SapNavBehaviour):
     def update(self) -> Status:
         """One approach step."""
         cid = self.bb.get(self.key)
-        world = self.bb.require("world")
-        if cid is None or world.objects.get(cid) is None:
+        world = self.world
+        cand = world.objects.get(cid) if cid is not None else None
+        if cid is None or cand is None:
             self.feedback_message = "no candidate"
             return Status.FAILURE
-        obs = self.bb.require("observation")
-        config = self.bb.require("config")
-        cand = world.objects.get(cid)
-        goals = world.approach_points(cand, config.mapping.approach_distance)
+        obs = self.observation
+        goals = world.approach_points(cand, self.config.mapping.approach_distance)
         if not goals:
             world.blacklist(cid, "no navigable point near it")
             self.event(f"candidate {cid}: no navigable approach point")
@@ -72,7 +72,7 @@ class StepBudget(SapNavBehaviour):
     def update(self) -> Status:
         """Check the budget."""
         step = int(self.bb.get("step") or 0)
-        budget = self.bb.require("config").agent.max_steps
+        budget = self.config.agent.max_steps
         if step < budget - 1:
             return Status.FAILURE
         self.bb.set("stop_reason", "step budget")

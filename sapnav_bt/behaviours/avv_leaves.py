@@ -1,170 +1,198 @@
-"""AVV leaves: SufficiencyCheck, RepositionRetry, Verify, AcceptCandidate, GoToAccepted.
+"""AVV leaves and the reposition retry node.
 
-Thinking leaves (SufficiencyCheck, Verify, AcceptCandidate) finish within the tick; the
-acting leaf RepositionRetry returns RUNNING while it moves to ``v*`` and turns to face the
-candidate. The reposition state lives in the AVV service, so a reposition interrupted by a
-higher-priority branch (a room snapshot) resumes with its attempts counted.
+The shape of SAP-Nav's check is the tree's, and every piece of it is a node::
+
+    Sufficient? (Selector, memory)
+    ├── SufficiencyCheck                 s ≥ τ → verify now
+    ├── RepositionAttempts ×3            a visible retry node; its ×N is a parameter
+    │   └── Reposition → SufficiencyCheck   (Sequence, memory)
+    └── UseBestView                      the attempts are spent: the best-s view
+    Decide (Selector, memory)
+    ├── Accept (Sequence, memory): Verify → GoToAccepted (first step)
+    └── Blacklist                        a rejection is remembered; exploration resumes
+
+Leaves only translate blackboard ↔ service call ↔ status: the reposition state machine, its
+attempt counter and every score live in the AVV service (:class:`sapnav_bt.avv.service.AVV`),
+so a reposition interrupted by a higher-priority branch (a room snapshot) resumes with its
+attempts counted. Thinking leaves (SufficiencyCheck, Verify, AcceptCandidate, UseBestView,
+UseCurrentView, Blacklist) finish within the tick; Reposition returns RUNNING while it moves.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
+from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from ..core.errors import PerceptionError, PlanningError
-from ..core.types import Observation
-from ..perception.answers import Detection
+from ..core.errors import PerceptionError
+from ..mapping.object_map import ObjectCandidate
 from .act import Approach
-from .base import SapNavBehaviour
+from .base import SapNavBehaviour, SapNavDecorator
 
 
-def _score(leaf: SapNavBehaviour, obs: Observation, detection: Detection) -> int:
-    """The sufficiency score; an unanswerable check counts as insufficient (s = 2)."""
-    try:
-        return int(leaf.bb.require("perception").score_sufficiency(obs, detection).score)
-    except PerceptionError as exc:
-        leaf.event(f"sufficiency could not be answered ({exc}); counted as insufficient")
-        return 2
+def _candidate(leaf: SapNavBehaviour | SapNavDecorator) -> tuple[int, ObjectCandidate] | None:
+    cid = leaf.bb.get("candidate")
+    cand = leaf.world.objects.get(cid) if cid is not None else None
+    return (int(cid), cand) if cand is not None else None
 
 
 class SufficiencyCheck(SapNavBehaviour):
     """Score the current view of the candidate: SUCCESS when ``s ≥ τ`` (verify now).
 
     ``s`` = visibility + perspective from the VLM (2..10). A candidate not detected in the
-    current frame scores as insufficient without a model call.
+    current frame scores as insufficient without a model call; so does an unanswerable call.
     """
 
-    READS = ("observation", "candidate", "avv", "perception")
+    PORTS = ("world", "avv", "perception")
+    READS = ("observation", "candidate")
     WRITES = ("verify_with", "events")
 
     def update(self) -> Status:
         """One sufficiency evaluation."""
-        cid = self.bb.get("candidate")
-        if cid is None:
+        found = _candidate(self)
+        if found is None:
             return Status.FAILURE
-        avv = self.bb.require("avv")
-        obs = self.bb.require("observation")
-        state = avv.state(cid)
-        view = avv.current_view(cid, obs)
-        if view is None:
-            self.feedback_message = "candidate not in view"
-            return Status.FAILURE
-        if state.moving:
-            return Status.FAILURE
-        s = _score(self, obs, view.detection)
-        view.score = s
-        state.record(s, obs, view)
-        avv.log(cid).scores.append(s)
-        self.feedback_message = f"s = {s} (τ = {avv.tau})"
-        if s >= avv.tau:
-            self.bb.set("verify_with", view)
+        cid, cand = found
+        result = self.avv.evaluate(cid, cand, self.observation, self.perception)
+        self.feedback_message = result.note
+        if result.score is not None and result.note.startswith("sufficiency could not"):
+            self.event(result.note)
+        if result.sufficient:
+            self.bb.set("verify_with", result.view)
             return Status.SUCCESS
         return Status.FAILURE
 
 
-class RepositionRetry(SapNavBehaviour):
-    """Move to a better viewpoint ``v*`` and score again; after the last attempt, fall back.
+class Reposition(SapNavBehaviour):
+    """Move to the viewpoint ``v*`` AVV selects for the candidate and face it.
 
-    With sufficiency evaluation (SE): up to ``max_repositions`` repositions while ``s < τ``;
-    SUCCESS with ``verify_with`` = the first view reaching ``τ``, or the best-``s`` view once
-    the attempts are spent (or no viewpoint is valid). Without SE (the VS+TV ablation): one
-    reposition to ``v*``, then SUCCESS with the view there. RUNNING while moving or turning.
+    Starts a reposition (one attempt) when none is under way; RUNNING while walking and
+    turning; SUCCESS on arrival (or when AVV gave up reaching ``v*``) without an action, so
+    the next node scores the new view in the same tick; FAILURE when no viewpoint is valid.
     """
 
-    READS = ("observation", "candidate", "world", "avv", "perception", "config")
-    WRITES = ("verify_with", "events")
+    PORTS = ("world", "avv")
+    READS = ("observation", "candidate")
+    WRITES = ("events",)
     ACTS = True
 
     def update(self) -> Status:
         """One reposition step."""
-        cid = self.bb.get("candidate")
-        world = self.bb.require("world")
-        cand = world.objects.get(cid) if cid is not None else None
-        if cand is None:
+        found = _candidate(self)
+        if found is None:
             return Status.FAILURE
-        avv = self.bb.require("avv")
-        obs = self.bb.require("observation")
-        state = avv.state(cid)
-        if state.moving:
-            return self._move(avv, world, state, cid, cand, obs)
-        if avv.variant.se:
-            view = avv.current_view(cid, obs)
-            if state.last_score is None or (
-                view is not None
-                and state.history
-                and state.history[-1].observation is not obs
-                and state.attempts > 0
-            ):
-                if view is not None:
-                    s = _score(self, obs, view.detection)
-                    view.score = s
-                    state.record(s, obs, view)
-                    avv.log(cid).scores.append(s)
-                else:
-                    state.record(2, obs, avv.fallback_view(cand))
-                    avv.log(cid).scores.append(2)
-            if state.sufficient():
-                self.bb.set("verify_with", state.history[-1].view)
-                return Status.SUCCESS
-            if state.exhausted():
-                return self._fallback(avv, state, cand, "attempts spent")
-            if not state.should_reposition():
-                return self._fallback(avv, state, cand, "no reposition left")
-        elif state.attempts >= 1:
-            view = avv.current_view(cid, obs) or avv.fallback_view(cand)
-            if view is None:
+        cid, cand = found
+        avv = self.avv
+        obs = self.observation
+        if not avv.repositioning(cid):
+            choice = avv.begin_reposition(cid, cand, obs.pose)
+            if choice is None:
+                self.feedback_message = "no valid viewpoint"
                 return Status.FAILURE
-            self.bb.set("verify_with", view)
-            return Status.SUCCESS
-        choice = avv.choose_viewpoint(cand, obs.pose)
-        if choice is None:
-            return self._fallback(avv, state, cand, "no valid viewpoint")
-        state.start_reposition(choice)
-        avv.log(cid).repositions += 1
-        avv.move_steps[cid] = 0
-        self.event(
-            f"candidate {cid}: reposition {state.attempts} to "
-            f"({choice.best[0]:.2f}, {choice.best[1]:.2f}), visibility "
-            f"{choice.best_visibility:.2f}"
-        )
-        return self._move(avv, world, state, cid, cand, obs)
-
-    def _move(self, avv, world, state, cid, cand, obs) -> Status:  # type: ignore[no-untyped-def]
-        choice = state.target
-        avv.move_steps[cid] = avv.move_steps.get(cid, 0) + 1
-        give_up = avv.move_steps[cid] > self.bb.require("config").avv.reposition_max_steps
-        action = None
-        if not give_up:
-            try:
-                action = world.step_toward(
-                    obs.pose,
-                    [choice.best],
-                    tolerance=0.15,
-                    goal_key=("viewpoint", cid, state.attempts),
-                )
-            except PlanningError:
-                give_up = True
+            self.event(
+                f"candidate {cid}: reposition {avv.attempts(cid)} to "
+                f"({choice.best[0]:.2f}, {choice.best[1]:.2f}), visibility "
+                f"{choice.best_visibility:.2f}"
+            )
+        action = avv.reposition_step(cid, cand, obs.pose)
         if action is None:
-            turn = world.face(obs.pose, cand.centre)
-            if turn is not None and not give_up:
-                self.emit(turn, f"facing candidate {cid} from v*")
-                return Status.RUNNING
-            state.arrived()
-            self.feedback_message = "arrived at v*" if not give_up else "gave up reaching v*"
-            # score the view from here in this same tick
-            return self.update()
-        self.emit(action, f"to v* of candidate {cid} (attempt {state.attempts})")
+            self.feedback_message = f"reposition {avv.attempts(cid)} ended at v*"
+            return Status.SUCCESS
+        self.emit(action, f"to v* of candidate {cid} (attempt {avv.attempts(cid)})")
         return Status.RUNNING
 
-    def _fallback(self, avv, state, cand, why: str) -> Status:  # type: ignore[no-untyped-def]
-        try:
-            _, _, view = state.best()
-        except Exception:
-            view = avv.fallback_view(cand)
+
+class RepositionAttempts(SapNavDecorator):
+    """Retry its child (Reposition → SufficiencyCheck) until it succeeds, ``attempts`` times.
+
+    Like BehaviorTree.CPP's ``RetryUntilSuccessful``, a failed attempt is retried within
+    the same tick, so the move toward the next ``v*`` starts in the tick the last view was
+    scored. The attempt counter is AVV's, per candidate (a pre-empted reposition resumes
+    with its attempts counted). FAILURE once ``attempts`` repositions are spent, or when the
+    child fails without repositioning (no valid viewpoint).
+    """
+
+    PORTS = ("world", "avv")
+    READS = ("candidate",)
+
+    def __init__(self, child: Behaviour, name: str | None = None, attempts: int = 3) -> None:
+        if attempts < 1:
+            raise ValueError(f"attempts must be >= 1, got {attempts}")
+        super().__init__(child=child, name=name or f"Retry ×{attempts}")
+        self.attempts = int(attempts)
+
+    def tick(self) -> Iterator[Behaviour]:
+        """Tick the child, again in the same tick after a failed attempt."""
+        if self.status != Status.RUNNING:
+            self.initialise()
+        status = Status.FAILURE
+        found = _candidate(self)
+        for _ in range(self.attempts + 2):
+            if found is None:
+                break
+            cid = found[0]
+            avv = self.avv
+            moving, started = avv.repositioning(cid), avv.attempts(cid)
+            if not moving and started >= self.attempts:
+                self.feedback_message = f"{started}/{self.attempts} attempts spent"
+                break
+            yield from self.decorated.tick()
+            status = self.decorated.status
+            if status != Status.FAILURE:
+                self.feedback_message = f"attempt {avv.attempts(cid)}/{self.attempts}"
+                break
+            progressed = avv.attempts(cid) > started or (moving and not avv.repositioning(cid))
+            if not progressed:
+                self.feedback_message = "no reposition possible"
+                break
+        if status != Status.RUNNING:
+            self.stop(status)
+        self.status = status
+        yield self
+
+    def update(self) -> Status:  # pragma: no cover - tick() decides
+        """Unused: :meth:`tick` decides the status."""
+        return self.status
+
+
+class UseBestView(SapNavBehaviour):
+    """Verify with the best-``s`` view so far (the paper's fallback after three attempts)."""
+
+    PORTS = ("world", "avv")
+    READS = ("candidate",)
+    WRITES = ("verify_with",)
+
+    def update(self) -> Status:
+        """Pick the view."""
+        found = _candidate(self)
+        if found is None:
+            return Status.FAILURE
+        view = self.avv.best_view(*found)
         if view is None:
-            view = avv.fallback_view(cand)
+            self.feedback_message = "no stored view"
+            return Status.FAILURE
+        self.feedback_message = f"verify with the best-s view (s = {view.score})"
+        self.bb.set("verify_with", view)
+        return Status.SUCCESS
+
+
+class UseCurrentView(SapNavBehaviour):
+    """Verify with the current view of the candidate, else its best stored view (VS+TV)."""
+
+    PORTS = ("world", "avv")
+    READS = ("observation", "candidate")
+    WRITES = ("verify_with",)
+
+    def update(self) -> Status:
+        """Pick the view."""
+        found = _candidate(self)
+        if found is None:
+            return Status.FAILURE
+        cid, cand = found
+        view = self.avv.current_view(cid, self.observation) or self.avv.fallback_view(cand)
         if view is None:
             return Status.FAILURE
-        self.feedback_message = f"verify with best-s view ({why})"
         self.bb.set("verify_with", view)
         return Status.SUCCESS
 
@@ -173,50 +201,48 @@ class Verify(SapNavBehaviour):
     """Target verification: category, then each parsed attribute; all must hold.
 
     Uses ``verify_with`` (from the sufficiency branch), else the current view, else the
-    candidate's best stored view. Accept → ``accepted``; reject → blacklist
-    (``verification: ...``) and FAILURE.
+    candidate's best stored view. Accept → ``accepted``, SUCCESS; reject → ``rejection``
+    (for the Blacklist node), FAILURE. An unanswerable verification rejects.
     """
 
-    READS = ("observation", "goal", "candidate", "world", "avv", "perception", "verify_with")
-    WRITES = ("accepted", "candidate", "events")
+    PORTS = ("world", "avv", "perception")
+    READS = ("observation", "goal", "candidate", "verify_with")
+    WRITES = ("accepted", "rejection", "events")
 
     def update(self) -> Status:
         """One verification (one category call + one call per attribute)."""
-        cid = self.bb.get("candidate")
-        world = self.bb.require("world")
-        cand = world.objects.get(cid) if cid is not None else None
-        if cand is None:
+        found = _candidate(self)
+        if found is None:
             return Status.FAILURE
-        avv = self.bb.require("avv")
-        obs = self.bb.require("observation")
-        view = self.bb.get("verify_with") or avv.current_view(cid, obs) or avv.fallback_view(cand)
+        cid, cand = found
+        avv = self.avv
+        view = (
+            self.bb.get("verify_with")
+            or avv.current_view(cid, self.observation)
+            or avv.fallback_view(cand)
+        )
         if view is None:
             return Status.FAILURE
-        goal = self.bb.require("goal")
+        goal = self.goal
         try:
-            answer = self.bb.require("perception").verify(
+            answer = self.perception.verify(
                 view.observation, view.detection, goal.category, goal.attributes
             )
         except PerceptionError as exc:  # policy: an unanswerable verification rejects
-            avv.log(cid).verdict = False
-            avv.log(cid).reason = f"model error: {exc}"
-            world.blacklist(cid, f"verification: model error: {exc}")
-            self.event(f"candidate {cid} rejected: verification could not be answered ({exc})")
-            self.bb.set("candidate", None)
+            avv.record_verdict(cid, False, f"model error: {exc}")
+            self.bb.set("rejection", f"verification: model error: {exc}")
+            self.feedback_message = "verification could not be answered"
             return Status.FAILURE
-        log = avv.log(cid)
-        log.verdict = answer.accepted
         if answer.accepted:
+            avv.record_verdict(cid, True)
             self.bb.set("accepted", cid)
             self.event(f"candidate {cid} accepted")
             self.feedback_message = "accepted"
             return Status.SUCCESS
         failed = [a.attribute.phrase() for a in answer.attributes if not a.holds]
         why = "not a " + goal.category if not answer.category_match else f"not {', '.join(failed)}"
-        log.reason = why
-        world.blacklist(cid, f"verification: {why}")
-        self.event(f"candidate {cid} rejected: {why}")
-        self.bb.set("candidate", None)
+        avv.record_verdict(cid, False, why)
+        self.bb.set("rejection", f"verification: {why}")
         self.feedback_message = f"rejected: {why}"
         return Status.FAILURE
 
@@ -234,6 +260,33 @@ class AcceptCandidate(SapNavBehaviour):
             return Status.FAILURE
         self.bb.set("accepted", cid)
         return Status.SUCCESS
+
+
+class Blacklist(SapNavBehaviour):
+    """Remember a rejected candidate (``rejection`` from SpatialQuery or Verify).
+
+    The candidate is blacklisted with the rejection as its reason and cleared, so the next
+    detection is considered; FAILURE either way (nothing was rejected, or the rejection was
+    recorded), so ``Act`` falls through to its next branch and the agent acts this tick.
+    """
+
+    PORTS = ("world",)
+    READS = ("candidate", "rejection")
+    WRITES = ("candidate", "rejection", "pending_query", "events")
+
+    def update(self) -> Status:
+        """Record the rejection."""
+        reason = self.bb.get("rejection")
+        cid = self.bb.get("candidate")
+        if reason is None or cid is None:
+            self.feedback_message = "nothing rejected"
+            return Status.FAILURE
+        self.world.blacklist(cid, reason)
+        self.event(f"candidate {cid} rejected: {reason}")
+        self.bb.set("candidate", None)
+        self.bb.set("rejection", None)
+        self.feedback_message = f"blacklisted {cid}: {reason}"
+        return Status.FAILURE
 
 
 class GoToAccepted(Approach):

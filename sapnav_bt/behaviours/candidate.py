@@ -15,7 +15,8 @@ class DetectCandidate(SapNavBehaviour):
     blacklisted ("sticky"), so the agent does not flip between two objects.
     """
 
-    READS = ("goal", "world", "candidate")
+    PORTS = ("world",)
+    READS = ("goal", "candidate")
     WRITES = ("candidate", "events")
 
     def __init__(
@@ -27,8 +28,8 @@ class DetectCandidate(SapNavBehaviour):
 
     def update(self) -> Status:
         """Choose (or keep) a candidate."""
-        goal = self.bb.require("goal")
-        world = self.bb.require("world")
+        goal = self.goal
+        world = self.world
         current = self.bb.get("candidate")
         pool = [
             c

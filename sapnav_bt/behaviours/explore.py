@@ -12,7 +12,7 @@ from .base import SapNavBehaviour
 class InitialPanorama(SapNavBehaviour):
     """Turn in place ``turns`` times (12 × 30° = a full circle); RUNNING while turning."""
 
-    READS = ("world", "observation", "panorama")
+    READS = ("observation", "panorama")
     WRITES = ("events", "panorama")
     ACTS = True
 
@@ -43,24 +43,21 @@ class Explore(SapNavBehaviour):
     """Step toward the best frontier of the value map (VLFM's hysteresis); FAILURE if none.
 
     RUNNING while it moves. A frontier the planner cannot reach is skipped for the rest of
-    the episode.
+    the goal (the world remembers it).
     """
 
-    READS = ("observation", "world")
+    PORTS = ("world",)
+    READS = ("observation", "frontier")
     WRITES = ("frontier", "events")
     ACTS = True
 
-    def __init__(self, name: str | None = None) -> None:
-        super().__init__(name)
-        self._unreachable: set[int] = set()
-
     def update(self) -> Status:
         """One exploration step."""
-        obs = self.bb.require("observation")
-        world = self.bb.require("world")
+        obs = self.observation
+        world = self.world
         previous = self.bb.get("frontier")
         for _ in range(5):
-            frontier = world.best_frontier(previous, exclude=self._unreachable)
+            frontier = world.best_frontier(previous, exclude=world.unreachable_frontiers)
             if frontier is None:
                 self.bb.set("frontier", None)
                 self.feedback_message = "no frontier left"
@@ -73,7 +70,7 @@ class Explore(SapNavBehaviour):
                     goal_key=("frontier", frontier.id),
                 )
             except PlanningError as exc:
-                self._unreachable.add(frontier.id)
+                world.mark_frontier_unreachable(frontier.id)
                 self.event(f"frontier {frontier.id} unreachable: {exc}")
                 previous = None
                 continue
@@ -90,7 +87,3 @@ class Explore(SapNavBehaviour):
             return Status.RUNNING
         self.feedback_message = "no reachable frontier"
         return Status.FAILURE
-
-    def reset_episode(self) -> None:
-        """Forget unreachable frontiers (a new episode)."""
-        self._unreachable.clear()

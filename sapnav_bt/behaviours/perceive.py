@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from ..blackboard.ports import QSSRPort
 from ..core.types import Goal, Granularity
 from .base import SapNavBehaviour
 
@@ -29,7 +30,9 @@ def goal_text(goal: Goal) -> str:
 class Perceive(SapNavBehaviour):
     """Update maps, value map and object map; always SUCCESS (fails only on bad input)."""
 
-    READS = ("observation", "goal", "world", "perception", "config", "qssr")
+    PORTS = ("world", "perception")
+    OPTIONAL_PORTS = ("qssr",)
+    READS = ("observation", "goal", "config")
     WRITES = ("events",)
 
     def __init__(self, name: str | None = None, detect_queries: tuple[str, ...] = ()) -> None:
@@ -38,16 +41,16 @@ class Perceive(SapNavBehaviour):
 
     def update(self) -> Status:
         """One map update."""
-        obs = self.bb.require("observation")
-        goal: Goal = self.bb.require("goal")
-        world = self.bb.require("world")
-        perception = self.bb.require("perception")
-        config = self.bb.require("config")
+        obs = self.observation
+        goal = self.goal
+        world = self.world
+        perception = self.perception
+        config = self.config
         world.update(obs)
         prompt = config.mapping.values.prompt.format(target=goal_text(goal))
         world.update_value(perception.score_image_text(obs, prompt), obs)
-        qssr = self.bb.get("qssr")
-        extra = ("door",) if qssr is not None and qssr.variant.segmentation else ()
+        qssr: QSSRPort | None = self.bb.get("qssr")
+        extra = qssr.detection_queries() if qssr is not None else ()
         queries = tuple(dict.fromkeys((goal.category, *self.detect_queries, *extra)))
         detections = perception.detect(obs, queries)
         keep = [d for d in detections if d.label != "door" or goal.category == "door"]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from ..core.config import SapNavConfig
 from ..core.types import Action, Goal, Observation
+from .ports import AVVPort, PerceptionPort, QSSRPort, WorldPort
 from .schema import SCHEMA, KeySpec
 
 ACTING_LEAVES = (
@@ -16,12 +17,13 @@ ACTING_LEAVES = (
     "Approach",
     "GoToAccepted",
     "RoomSnapshot",
+    "GoToCandidateRoom",
     "Reposition",
-    "RepositionRetry",
-    "StopNow",
     "StepBudget",
     "GiveUp",
 )
+PORT_KEYS = ("world", "perception", "qssr", "avv")
+"""Keys that hold services (ports); the rest hold data."""
 
 
 def _register() -> None:
@@ -32,20 +34,39 @@ def _register() -> None:
             "the observation of this step",
             writers=("runner",),
             types=(Observation,),
+            runner_only=True,
         ),
         KeySpec(
-            "step", "int", "index of this step (0 at reset)", writers=("runner",), types=(int,)
+            "step",
+            "int",
+            "index of this step (0 at reset)",
+            writers=("runner",),
+            types=(int,),
+            runner_only=True,
         ),
-        KeySpec("instruction", "str", "the instruction text", writers=("runner",), types=(str,)),
+        KeySpec(
+            "instruction",
+            "str",
+            "the instruction text",
+            writers=("runner",),
+            types=(str,),
+            runner_only=True,
+        ),
         KeySpec(
             "goal",
             "Goal",
             "the parsed goal (category, room, region, attributes)",
             writers=("runner",),
             types=(Goal,),
+            runner_only=True,
         ),
         KeySpec(
-            "config", "SapNavConfig", "all settings", writers=("runner",), types=(SapNavConfig,)
+            "config",
+            "SapNavConfig",
+            "all settings",
+            writers=("runner",),
+            types=(SapNavConfig,),
+            runner_only=True,
         ),
         KeySpec(
             "action",
@@ -59,18 +80,22 @@ def _register() -> None:
             "PerceptionSuite",
             "the perception models (counted, cached)",
             writers=("runner",),
+            types=(PerceptionPort,),
+            runner_only=True,
         ),
         KeySpec(
             "world",
             "WorldModel",
             "agent-side maps, planner and controller (sapnav_bt.mapping.world)",
             writers=("runner",),
+            types=(WorldPort,),
+            runner_only=True,
         ),
         KeySpec(
             "candidate",
             "int | None",
             "id of the object-map candidate under consideration",
-            writers=("DetectCandidate", "SpatialQuery", "Verify", "runner"),
+            writers=("DetectCandidate", "Blacklist", "runner"),
             types=(int,),
         ),
         KeySpec(
@@ -91,7 +116,7 @@ def _register() -> None:
             "stop_reason",
             "str | None",
             "why the agent called STOP",
-            writers=("Approach", "GoToAccepted", "StepBudget", "GiveUp", "StopNow", "runner"),
+            writers=("Approach", "GoToAccepted", "StepBudget", "GiveUp", "runner"),
             types=(str,),
         ),
         KeySpec(
@@ -102,14 +127,34 @@ def _register() -> None:
             types=(list,),
         ),
         KeySpec(
-            "qssr", "QSSR", "the QSSR service (None in trees without QSSR)", writers=("runner",)
+            "qssr",
+            "QSSRPort",
+            "the QSSR service (None in trees without QSSR)",
+            writers=("runner",),
+            types=(QSSRPort,),
+            runner_only=True,
         ),
-        KeySpec("avv", "AVV", "the AVV service (None in trees without AVV)", writers=("runner",)),
+        KeySpec(
+            "avv",
+            "AVVPort",
+            "the AVV service (None in trees without AVV)",
+            writers=("runner",),
+            types=(AVVPort,),
+            runner_only=True,
+        ),
         KeySpec(
             "verify_with",
             "VerificationView | None",
             "the view the current candidate is to be verified with",
-            writers=("SufficiencyCheck", "RepositionRetry", "runner"),
+            writers=("SufficiencyCheck", "UseBestView", "UseCurrentView", "runner"),
+        ),
+        KeySpec(
+            "rejection",
+            "str | None",
+            "why the current candidate was just rejected (SpatialQuery, Verify); the Blacklist "
+            "leaf records it and clears it",
+            writers=("SpatialQuery", "Verify", "Blacklist", "runner"),
+            types=(str,),
         ),
         KeySpec(
             "pending_query",

@@ -5,11 +5,16 @@ py_trees' blackboard is one process-wide store; each agent gets its own namespac
 touch the store directly: they get a :class:`TypedClient` for exactly the keys they declare,
 and the declaration is checked against this schema when the tree is set up:
 
-* a leaf may only write keys whose ``writers`` name it (or ``"*"``);
-* every write is type-checked against the key's type;
+* a leaf may write any key it declares in ``WRITES`` except the runner's own keys
+  (``runner_only``: the observation, the goal, the config and the service ports);
+* every write is type-checked against the key's type (ports against their protocols);
 * reading or writing an undeclared key raises (py_trees enforces access per client).
 
-User packages extend the schema with :meth:`Schema.register` / :meth:`Schema.allow_writer`.
+``writers`` / ``readers`` of a :class:`KeySpec` document the standard leaves; they are not a
+permission list. A user leaf that needs a new key declares it on the class
+(``KEYS = (KeySpec("my_key", ...),)``); the agent builds one :class:`Schema` per tree from
+:data:`SCHEMA` plus the keys its nodes declare (:meth:`Schema.extended`), so no user code
+mutates the process-wide default.
 """
 
 from __future__ import annotations
@@ -17,7 +22,7 @@ from __future__ import annotations
 import itertools
 import threading
 from collections.abc import Iterable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import py_trees
@@ -51,6 +56,7 @@ class KeySpec:
     readers: tuple[str, ...] = ("*",)
     types: tuple[type, ...] = ()
     optional: bool = True
+    runner_only: bool = False
 
     def check(self, value: Any) -> None:
         """Raise ``TreeError`` when ``value`` does not fit this key."""
@@ -77,11 +83,12 @@ class Schema:
             raise TreeError(f"blackboard key {spec.name!r} is already registered differently")
         self.keys[spec.name] = spec
 
-    def allow_writer(self, key: str, writer: str) -> None:
-        """Let another leaf write an existing key."""
-        spec = self.spec(key)
-        if writer not in spec.writers:
-            self.keys[key] = replace(spec, writers=(*spec.writers, writer))
+    def extended(self, specs: Iterable[KeySpec]) -> Schema:
+        """A new schema: these keys plus ``specs`` (a conflicting re-definition raises)."""
+        out = Schema(dict(self.keys))
+        for spec in specs:
+            out.register(spec)
+        return out
 
     def spec(self, key: str) -> KeySpec:
         """The spec of a key; unknown keys raise ``TreeError`` listing the known ones."""
@@ -109,10 +116,10 @@ class Schema:
             self.spec(k)
         for k in writes:
             spec = self.spec(k)
-            if "*" not in spec.writers and not names & set(spec.writers):
+            if spec.runner_only and "runner" not in names:
                 raise TreeError(
-                    f"{owner} may not write blackboard key {k!r}; its writers are "
-                    f"{', '.join(spec.writers)} (extend with SCHEMA.allow_writer)"
+                    f"{owner} may not write blackboard key {k!r}: only the runner writes it "
+                    "(leaves read it)"
                 )
 
     def markdown(self) -> str:

@@ -58,3 +58,36 @@ class NavEnv(Protocol):
     def distance_to_goal(self) -> float:
         """Geodesic distance from the agent to the nearest view point (inf if unreachable)."""
         ...
+
+    @property
+    def stop_called(self) -> bool:
+        """Whether the agent called STOP in this episode (the success check needs it)."""
+        ...
+
+
+@runtime_checkable
+class Agent(Protocol):
+    """What the episode runner drives: the tree agent (``NavAgent``) and scripted agents.
+
+    ``start`` begins an episode at its first observation (``keep_world=True``: a later
+    subtask of a mission keeps what the agent mapped, where the agent can); ``act`` returns
+    the action for each observation; ``model_calls`` counts the model calls of the episode
+    (empty for agents without models).
+    """
+
+    @property
+    def name(self) -> str:
+        """The name results record (the tree's name for a tree agent)."""
+        ...
+
+    def start(self, episode: Episode, first: Observation, *, keep_world: bool = False) -> None:
+        """Begin an episode."""
+        ...
+
+    def act(self, observation: Observation) -> Action:
+        """The action for this step."""
+        ...
+
+    def model_calls(self) -> dict[str, int]:
+        """Model calls so far in this episode, by query type."""
+        ...

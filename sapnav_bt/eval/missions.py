@@ -19,8 +19,7 @@ from __future__ import annotations
 import json
 import logging
 import math
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +29,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from ..core.config import SapNavConfig
 from ..core.errors import FileFormatError, SapNavError
 from ..core.records import read_records, validate_records
-from ..core.types import Episode, EpisodeResult, Goal, Granularity, HouseRef, Observation, Pose
+from ..core.types import Episode, EpisodeResult, Goal, Granularity, HouseRef, Pose
 from ..trees.agent import NavAgent
 from .metrics import aggregate
 from .runner import StepCallback, run_episode
@@ -263,34 +262,27 @@ SubtaskHook = Callable[[int, NavAgent], None]
 """``hook(subtask_index, agent)``: after the agent's reset for a subtask (maps visible)."""
 
 
-@contextmanager
-def _mission_reset(
-    agent: NavAgent, keep: bool, world_dir: str | Path | None, hook: SubtaskHook | None, index: int
-) -> Iterator[None]:
-    """Make ``run_episode``'s ``agent.reset(instruction, obs)`` keep the world for a subtask."""
+def _subtask_start(
+    world_dir: str | Path | None, hook: SubtaskHook | None, index: int
+) -> Callable[[Any], None]:
+    """What runs after the agent started a subtask: load saved maps, then the user's hook."""
 
-    def reset(instruction: str, first: Observation, keep_world: bool = keep) -> Goal:
-        goal = NavAgent.reset(agent, instruction, first, keep_world=keep_world)
+    def start(agent: Any) -> None:
         if world_dir is not None:
             from ..trees.persistence import load_world
 
             load_world(agent, world_dir)
         if hook is not None:
             hook(index, agent)
-        return goal
 
-    setattr(agent, "reset", reset)  # noqa: B010 - an instance override for this subtask only
-    try:
-        yield
-    finally:
-        delattr(agent, "reset")
+    return start
 
 
 def _sim_world(env: Any, ref: HouseRef, house: Any, config: SapNavConfig) -> tuple[Any, Any]:
     """The house and its ground-truth nav grid, as the environment sees them."""
-    world = getattr(env, "_world", None)
+    world = getattr(env, "house_world", None)
     if callable(world):  # SimEnv: its own (cached) house, raster and nav grid
-        env_house, _raster, nav, _renderer = world(ref)
+        env_house, _raster, nav = world(ref)
         return (house if house is not None else env_house), nav
     from ..sim.env import default_house_loader
     from ..sim.navgrid import NavGrid
@@ -394,8 +386,14 @@ def run_mission(
             start = env.pose
         episode = _subtask_episode(house, nav, mission, i, start, cfg, cap)
         keep = keep_world and i > 0
-        with _mission_reset(agent, keep, world_dir if i == 0 else None, on_subtask_start, i):
-            result = run_episode(env, agent, episode, on_step=on_step)
+        result = run_episode(
+            env,
+            agent,
+            episode,
+            on_step=on_step,
+            on_start=_subtask_start(world_dir if i == 0 else None, on_subtask_start, i),
+            keep_world=keep,
+        )
         starts.append(episode.start)
         ends.append(env.pose)
         results.append(result)

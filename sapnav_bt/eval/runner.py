@@ -11,9 +11,9 @@ import logging
 import time
 import traceback
 from collections.abc import Callable
-from typing import Any, Protocol
+from typing import Any
 
-from ..core.env import NavEnv
+from ..core.env import Agent, NavEnv
 from ..core.types import Action, Episode, EpisodeResult, Observation
 from ..trees.agent import NavAgent
 from .diagnostics import EpisodeDiagnostics
@@ -21,46 +21,39 @@ from .metrics import episode_result, episode_result_from_env
 
 log = logging.getLogger(__name__)
 
-
-class ScriptedAgent(Protocol):
-    """A scripted agent (oracle, random): ``reset(episode)`` then ``act(observation)``."""
-
-    def reset(self, episode: Episode) -> None:
-        """Prepare for an episode."""
-        ...
-
-    def act(self, observation: Observation) -> Action:
-        """The action for this step."""
-        ...
-
-
 StepCallback = Callable[[int, Observation, Action, Any], None]
+StartCallback = Callable[[Agent], None]
 
 
 def run_episode(
     env: NavEnv,
-    agent: NavAgent | ScriptedAgent,
+    agent: Agent,
     episode: Episode,
     *,
     on_step: StepCallback | None = None,
+    on_start: StartCallback | None = None,
+    keep_world: bool = False,
     tree_name: str | None = None,
 ) -> EpisodeResult:
     """Run one episode to its end and measure it.
 
-    ``on_step(step, observation, action, agent)`` is called after each action is chosen
-    (recorders use it). Ground-truth diagnostics are collected when the environment's
-    observations carry them (the embedded simulator's do); the agent never sees them.
+    ``on_start(agent)`` runs after the agent started the episode and before its first action
+    (a mission loads saved maps there); ``on_step(step, observation, action, agent)`` after
+    each action is chosen (recorders use it). ``keep_world`` is passed to
+    :meth:`~sapnav_bt.core.env.Agent.start` (a mission's later subtasks). Ground-truth
+    diagnostics are collected when the environment's observations carry them (the embedded
+    simulator's do); the agent never sees them.
     """
     t0 = time.perf_counter()
-    name = tree_name or (agent.tree_name if isinstance(agent, NavAgent) else type(agent).__name__)
+    name = tree_name or agent.name
+    nav = agent if isinstance(agent, NavAgent) else None  # tree agents get tree diagnostics
     diag = EpisodeDiagnostics(episode)
     obs: Observation | None = None
     try:
         obs = env.reset(episode)
-        if isinstance(agent, NavAgent):
-            agent.reset(episode.instruction, obs)
-        else:
-            agent.reset(episode)
+        agent.start(episode, obs, keep_world=keep_world)
+        if on_start is not None:
+            on_start(agent)
         while not env.done:
             diag.observe(obs)
             action = agent.act(obs)
@@ -78,7 +71,7 @@ def run_episode(
                 tree=name,
                 failure_cause="error",
                 error=msg,
-                model_calls=_calls(agent),
+                model_calls=agent.model_calls(),
                 wall_time_s=time.perf_counter() - t0,
             )
         except Exception:  # the environment itself is broken
@@ -93,23 +86,15 @@ def run_episode(
                 error=msg,
                 wall_time_s=time.perf_counter() - t0,
             )
-    stop_called = bool(getattr(env, "stop_called", False))
+    stop_called = bool(env.stop_called)
     base = episode_result_from_env(env, episode, tree=name)
-    cause = diag.failure_cause(base, agent if isinstance(agent, NavAgent) else None)
+    cause = diag.failure_cause(base, nav)
     return base.model_copy(
         update={
             "failure_cause": cause,
             "stop_called": stop_called,
-            "model_calls": _calls(agent),
-            "diagnostics": diag.summary(
-                agent if isinstance(agent, NavAgent) else None, getattr(env, "raster", None)
-            ),
+            "model_calls": agent.model_calls(),
+            "diagnostics": diag.summary(nav, getattr(env, "raster", None)),
             "wall_time_s": time.perf_counter() - t0,
         }
     )
-
-
-def _calls(agent: object) -> dict[str, int]:
-    if isinstance(agent, NavAgent):
-        return agent.perception.stats.calls()
-    return {}

@@ -37,6 +37,19 @@ class OracleAgent:
         self._plan: list[Action] = []
         self._expect: tuple[float, float, float] | None = None
 
+    @property
+    def name(self) -> str:
+        """The name results record."""
+        return type(self).__name__
+
+    def start(self, episode: Episode, first: Observation, *, keep_world: bool = False) -> None:
+        """Begin an episode (the runner's :class:`~sapnav_bt.core.env.Agent` protocol)."""
+        self.reset(episode)
+
+    def model_calls(self) -> dict[str, int]:
+        """No models: no calls."""
+        return {}
+
     def reset(self, episode: Episode) -> None:
         """Forget the previous plan; stop comfortably inside the success radius."""
         self.stop_distance = min(self.stop_distance, episode.success_distance * 0.6)
@@ -121,6 +134,19 @@ class RandomAgent:
         self.seed = seed
         self.p_stop = p_stop
         self.rng = np.random.default_rng(seed)
+
+    @property
+    def name(self) -> str:
+        """The name results record."""
+        return type(self).__name__
+
+    def start(self, episode: Episode, first: Observation, *, keep_world: bool = False) -> None:
+        """Begin an episode (the runner's :class:`~sapnav_bt.core.env.Agent` protocol)."""
+        self.reset(episode)
+
+    def model_calls(self) -> dict[str, int]:
+        """No models: no calls."""
+        return {}
 
     def reset(self, episode: Episode) -> None:
         """Reseed from the episode so runs are reproducible."""

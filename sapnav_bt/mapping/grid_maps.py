@@ -52,6 +52,15 @@ class MapStack:
         self._fills[name] = fill
         return self._layers[name]
 
+    def fill_value(self, name: str) -> Any:
+        """The value a layer's new cells get when the map grows."""
+        return self._fills[name]
+
+    @property
+    def fills(self) -> dict[str, Any]:
+        """Every layer's fill value (a copy)."""
+        return dict(self._fills)
+
     def __getitem__(self, name: str) -> npt.NDArray[Any]:
         return self._layers[name]
 

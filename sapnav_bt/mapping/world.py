@@ -106,6 +106,43 @@ class WorldModel:
         self._frontiers: list[Frontier] | None = None
         self._goal_memo: dict[Hashable, tuple[int, list[tuple[float, float]]]] = {}
         self._visited_frontiers: list[tuple[float, float]] = []
+        self._unreachable_frontiers: set[int] = set()
+
+    def reset_goal(self) -> None:
+        """Forget what belonged to the previous goal; keep the maps, candidates and rooms.
+
+        A later subtask of a multi-goal mission (LangMap's protocol) keeps the world but not
+        the blacklist (an object rejected for one goal may be the next goal's target), the
+        controller's stuck detection, cached plans, or frontiers found unreachable.
+        """
+        self._blacklist.clear()
+        self.controller.reset()
+        self.last_path = None
+        self._goal_memo = {}
+        self._last_pose = None
+        self._last_action = None
+        self._plan_bumped_at = 0
+        self.plan_version += 1  # the step counter restarts: force a replan
+        self._frontiers = None
+        self._unreachable_frontiers.clear()
+
+    def invalidate_frontiers(self) -> None:
+        """Drop the cached frontier list (recomputed on the next :meth:`frontiers`)."""
+        self._frontiers = None
+
+    @property
+    def cached_frontiers(self) -> list[Frontier] | None:
+        """The frontiers computed this step, if any were (no computation: for viewers)."""
+        return self._frontiers
+
+    @property
+    def unreachable_frontiers(self) -> frozenset[int]:
+        """Frontiers the planner could not reach this episode (exploration skips them)."""
+        return frozenset(self._unreachable_frontiers)
+
+    def mark_frontier_unreachable(self, frontier_id: int) -> None:
+        """Skip a frontier for the rest of the goal: the planner cannot reach it."""
+        self._unreachable_frontiers.add(frontier_id)
 
     # -- per-step updates --------------------------------------------------------------
     def update(self, obs: Observation) -> UpdateInfo:

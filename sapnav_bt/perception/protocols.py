@@ -101,3 +101,55 @@ class InstructionParser(Protocol):
     def parse(self, instruction: str) -> ParsedGoal:
         """The parsed goal; raises ``InputError`` when the text cannot be parsed."""
         ...
+
+
+@runtime_checkable
+class PerceptionPort(Protocol):
+    """Everything agent code asks of its models, one method per question.
+
+    This is the port leaves and services (QSSR, AVV) are typed against;
+    :class:`~sapnav_bt.perception.suite.PerceptionSuite` implements it (counting and caching
+    every call), and so does :class:`sapnav_bt.testing.FakePerception`.
+    """
+
+    def detect(self, observation: Observation, queries: Sequence[str]) -> list[Detection]:
+        """Open-vocabulary detections of ``queries``."""
+        ...
+
+    def classify_room(self, views: Sequence[Observation]) -> RoomClassification:
+        """Room types of a snapshot."""
+        ...
+
+    def match_region(self, views: Sequence[Observation], description: str) -> RegionMatch:
+        """Whether a room's snapshots fit a region description."""
+        ...
+
+    def score_sufficiency(self, observation: Observation, candidate: Detection) -> Sufficiency:
+        """Visibility + perspective of a candidate view."""
+        ...
+
+    def verify(
+        self,
+        observation: Observation,
+        candidate: Detection,
+        category: str,
+        attributes: Sequence[AttributeSpec],
+    ) -> Verification:
+        """Category and attribute verification of a highlighted candidate."""
+        ...
+
+    def encode_scene(self, observation: Observation) -> SceneLogits:
+        """Per-patch room-type logits."""
+        ...
+
+    def score_image_text(self, observation: Observation, text: str) -> float:
+        """Image–text similarity for the value map."""
+        ...
+
+    def parse(self, instruction: str) -> ParsedGoal:
+        """Instruction → structured goal."""
+        ...
+
+    def reset_episode(self) -> None:
+        """A new episode starts: forget caches and per-episode counts."""
+        ...

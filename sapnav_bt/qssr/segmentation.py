@@ -183,6 +183,10 @@ class RoomSegmenter:
         self._sums: dict[int, tuple[float, float]] = {}  # per room: sum of rows, cols
 
     # -- queries ---------------------------------------------------------------------------
+    def reserve_ids(self, next_id: int) -> None:
+        """Never hand out a room id below ``next_id`` (restored maps already use them)."""
+        self._next_id = max(self._next_id, int(next_id))
+
     @property
     def room_layer(self) -> I32:
         """The ``room_id`` layer (−1 = no room)."""

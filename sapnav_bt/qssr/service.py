@@ -29,11 +29,11 @@ import numpy.typing as npt
 
 from ..core.config import SapNavConfig
 from ..core.errors import PerceptionError
-from ..core.types import Goal, Granularity, Intrinsics, Observation, Pose
+from ..core.types import Action, Goal, Granularity, Intrinsics, Observation, Pose, wrap_angle
 from ..core.vocabulary import load_vocabulary
 from ..mapping.world import WorldModel
 from ..perception.answers import Detection
-from ..perception.suite import PerceptionSuite
+from ..perception.protocols import PerceptionPort
 from .doors import DoorTracker
 from .field import SubRoomField
 from .query import QueryVerdict, SpatialQuery
@@ -60,6 +60,16 @@ class QSSRVariant:
             if on
         ]
         return "+".join(parts) if parts else "none"
+
+
+@dataclass(frozen=True)
+class SnapshotStep:
+    """What the ``RoomSnapshot`` leaf does this tick: turn (``action``) or nothing (``None``:
+    no snapshot due, or one was just classified), and what happened (``events``)."""
+
+    action: Action | None
+    events: tuple[str, ...] = ()
+    note: str = ""
 
 
 @dataclass(frozen=True)
@@ -116,10 +126,89 @@ class QSSR:
         self.min_snapshot_area_m2 = 2.0
         self.decisions: dict[int, tuple[bool | None, str]] = {}
         self.classification_errors = 0
+        self._investigated: set[int] = set()
+        self._frames: list[Observation] = []
+        self._frame_index = 0
+        self._snapshot_room: int | None = None
+
+    def reset_goal(self) -> None:
+        """Forget per-goal state (a new goal of a mission keeps rooms, snapshots and Φ)."""
+        self.decisions.clear()
+        self.query.reset()
+        self._investigated.clear()
+        self._frames, self._frame_index, self._snapshot_room = [], 0, None
+
+    # -- what the trees ask ------------------------------------------------------------
+    def detection_queries(self) -> tuple[str, ...]:
+        """Extra detector queries QSSR needs every frame (doors, for S1)."""
+        return ("door",) if self.variant.segmentation else ()
+
+    def investigated(self, candidate_id: int) -> bool:
+        """Whether the agent already went to a candidate to learn its room."""
+        return candidate_id in self._investigated
+
+    def mark_investigated(self, candidate_id: int) -> None:
+        """The agent went to a candidate of unknown room: the next query decides."""
+        self._investigated.add(candidate_id)
+
+    def snapshot_step(
+        self, obs: Observation, panorama: Sequence[Observation], perception: PerceptionPort
+    ) -> SnapshotStep:
+        """One step of S2's room snapshots.
+
+        * The start room: the initial panorama's frames (``v0``) are classified once they
+          exist (a tree without a panorama has no start-room snapshot).
+        * First entry / expansion (:attr:`pending`): turn to each of the ``N_v`` yaws centred
+          on the snapshot heading, capture one frame at each, then classify them together as
+          one stitched snapshot. No translation.
+
+        Returns the turn to make, or no action when nothing is due or a snapshot was just
+        classified (classification takes no environment step).
+        """
+        events: list[str] = []
+        if not self.initial_done:
+            if len(panorama) >= 2:
+                types = self.classify_snapshot(
+                    None, panorama, "initial", panorama[0].pose.yaw, perception
+                )
+                events.append(f"start room classified {sorted(types)}")
+            else:
+                self.initial_done = True  # no panorama in this tree: nothing to reuse
+        pending = self.pending
+        if pending is None:
+            self._frames, self._frame_index, self._snapshot_room = [], 0, None
+            return SnapshotStep(None, tuple(events))
+        if self._snapshot_room != pending.room_id:
+            self._frames, self._frame_index, self._snapshot_room = [], 0, pending.room_id
+            events.append(f"room {pending.room_id}: {pending.reason} snapshot")
+        target = pending.yaws[self._frame_index]
+        err = wrap_angle(target - obs.pose.yaw)
+        if abs(err) > self.turn_rad / 2 + 1e-6:
+            return SnapshotStep(
+                Action.TURN_LEFT if err > 0 else Action.TURN_RIGHT,
+                tuple(events),
+                f"snapshot of room {pending.room_id}: turning to frame {self._frame_index + 1}",
+            )
+        self._frames.append(obs)
+        self._frame_index += 1
+        if self._frame_index < len(pending.yaws):
+            nxt = wrap_angle(pending.yaws[self._frame_index] - obs.pose.yaw)
+            return SnapshotStep(
+                Action.TURN_LEFT if nxt >= 0 else Action.TURN_RIGHT,
+                tuple(events),
+                f"snapshot of room {pending.room_id}: frame {self._frame_index}/"
+                f"{len(pending.yaws)}",
+            )
+        types = self.classify_snapshot(
+            pending.room_id, self._frames, pending.reason, pending.heading, perception
+        )
+        events.append(f"room {pending.room_id} classified: C_k = {sorted(types)}")
+        self._frames, self._frame_index, self._snapshot_room = [], 0, None
+        return SnapshotStep(None, tuple(events))
 
     # -- per step --------------------------------------------------------------------------
     def update(
-        self, obs: Observation, detections: Sequence[Detection], perception: PerceptionSuite
+        self, obs: Observation, detections: Sequence[Detection], perception: PerceptionPort
     ) -> None:
         """Fuse this step's evidence (doors, free space, scene logits)."""
         if self.variant.segmentation:
@@ -166,7 +255,7 @@ class QSSR:
         frames: Sequence[Observation],
         reason: str,
         heading: float,
-        perception: PerceptionSuite,
+        perception: PerceptionPort,
     ) -> set[str]:
         """Classify a finished snapshot of a room and add the answer to ``C_k``."""
         if room_id is None:
@@ -219,7 +308,7 @@ class QSSR:
         candidate_id: int,
         rows: npt.ArrayLike,
         cols: npt.ArrayLike,
-        perception: PerceptionSuite,
+        perception: PerceptionPort,
     ) -> QueryVerdict:
         """Does a candidate satisfy the goal's room (and region) constraint?"""
         verdict = self._check(goal, candidate_id, rows, cols, perception)
@@ -232,7 +321,7 @@ class QSSR:
         candidate_id: int,
         rows: npt.ArrayLike,
         cols: npt.ArrayLike,
-        perception: PerceptionSuite,
+        perception: PerceptionPort,
     ) -> QueryVerdict:
         fp = (rows, cols)
         room_type = goal.room_type or ""

@@ -284,6 +284,13 @@ class SimEnv:
             raise SimulationError(f"SimEnv.{name} is unavailable before reset(episode)")
         return value
 
+    def house_world(self, ref: HouseRef) -> tuple[House, WorldRaster, NavGrid]:
+        """The house, its raster and its ground-truth nav grid, as this environment loads
+        (and caches) them: for evaluation code that builds episodes (missions), never for
+        the agent."""
+        house, raster, navgrid, _ = self._world(ref)
+        return house, raster, navgrid
+
     def _world(self, ref: HouseRef) -> tuple[House, WorldRaster, NavGrid, Any]:
         key = ref.key()
         world = self._worlds.get(key)

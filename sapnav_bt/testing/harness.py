@@ -7,7 +7,7 @@ from typing import Any
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from ..blackboard import SCHEMA, TypedClient, clear_namespace, new_namespace
+from ..blackboard import TypedClient, clear_namespace, new_namespace
 from ..core.errors import TreeError
 from ..core.types import Action
 
@@ -22,10 +22,13 @@ class LeafHarness:
     def __init__(self, behaviour: Behaviour, **keys: Any) -> None:
         self.behaviour = behaviour
         self.namespace = new_namespace("test")
-        names = tuple(SCHEMA.keys)
-        self._bb = TypedClient("runner", self.namespace, reads=names, writes=names)
+        from ..trees.validate import tree_schema
+
+        schema = tree_schema(behaviour)
+        names = tuple(schema.keys)
+        self._bb = TypedClient("runner", self.namespace, reads=names, writes=names, schema=schema)
         for node in behaviour.iterate():
-            node.setup(namespace=self.namespace)
+            node.setup(namespace=self.namespace, schema=schema)
         for k, v in keys.items():
             self.set(k, v)
 

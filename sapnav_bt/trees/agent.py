@@ -1,8 +1,11 @@
 """NavAgent: a behaviour tree, its blackboard namespace and its services, as one agent.
 
 One tick = one environment step: the agent writes the observation to its blackboard, ticks
-the tree once and reads exactly one action back. A tick that yields no action is an error
-(``TreeError``), never a silent STOP.
+the tree once (a :class:`py_trees.trees.BehaviourTree`, so py_trees' visitors and pre/post
+tick handlers work as usual) and reads exactly one action back. A tick that yields no action
+is an error (``TreeError``), never a silent STOP. Every tree is validated when it is built
+(:func:`sapnav_bt.trees.validate.validate_tree`): a port it needs that its services do not
+provide, or a key it reads that nothing writes, fails at ``reset``, not at the first tick.
 """
 
 from __future__ import annotations
@@ -15,14 +18,16 @@ import py_trees
 from py_trees.behaviour import Behaviour
 
 from ..avv.service import AVV, vfov_of
-from ..blackboard import SCHEMA, TypedClient, clear_namespace, new_namespace
+from ..blackboard import TypedClient, clear_namespace, new_namespace
+from ..blackboard.ports import AVVPort, QSSRPort, WorldPort
 from ..core.config import SapNavConfig
 from ..core.errors import TreeError
-from ..core.types import Action, Goal, Intrinsics, Observation
+from ..core.types import Action, Episode, Goal, Intrinsics, Observation
 from ..mapping.world import WorldModel
-from ..perception.suite import PerceptionSuite
+from ..perception.protocols import PerceptionPort
 from ..qssr.service import QSSR
-from .builders import ServiceSpec, build_tree, tree_services
+from .builders import ServiceSpec, Slots, TreeRegistry, build_tree, tree_services
+from .validate import tree_schema, validate_tree
 
 log = logging.getLogger(__name__)
 
@@ -37,18 +42,25 @@ class TickRecord:
 
 
 class NavAgent:
-    """Runs a named tree for each episode's parsed goal."""
+    """Runs a named tree for each episode's parsed goal.
+
+    ``slots`` fills the tree's named insertion points (``{"before_explore": MyLeaf()}`` or a
+    factory ``goal -> nodes`` when the nodes depend on the goal); ``registry`` is the tree
+    registry to build from (default :data:`sapnav_bt.trees.TREES`).
+    """
 
     def __init__(
         self,
         tree: str,
-        perception: PerceptionSuite,
+        perception: PerceptionPort,
         intrinsics: Intrinsics,
         config: SapNavConfig | None = None,
         camera_height: float | None = None,
         depth_range: tuple[float, float] | None = None,
         tree_factory: Callable[[Goal], Behaviour] | None = None,
         services: ServiceSpec | None = None,
+        slots: Slots | Callable[[Goal], Slots] | None = None,
+        registry: TreeRegistry | None = None,
     ) -> None:
         self.tree_name = tree
         self.config = config or SapNavConfig()
@@ -60,44 +72,77 @@ class NavAgent:
             self.config.camera.max_depth,
         )
         self.namespace = new_namespace()
-        keys = [k for k, spec in SCHEMA.keys.items() if {"runner", "*"} & set(spec.writers)]
-        self._bb = TypedClient("runner", self.namespace, reads=keys, writes=keys)
+        self._bb: TypedClient | None = None
         self._tree_factory = tree_factory
+        self._slots = slots
+        self.registry = registry
         self.services = services or ServiceSpec()
         self.qssr: QSSR | None = None
         self.avv: AVV | None = None
         self.root: Behaviour | None = None
+        self.tree: py_trees.trees.BehaviourTree | None = None
         self.world: WorldModel | None = None
         self.goal: Goal | None = None
         self.step = 0
-        self.tick_listeners: list[Callable[[NavAgent, TickRecord], None]] = []
+        self.last_tick: TickRecord | None = None
+        self._post_tick: list[Callable[[py_trees.trees.BehaviourTree], None]] = []
 
     # -- episode -------------------------------------------------------------------------
+    def build(self, goal: Goal) -> tuple[Behaviour, ServiceSpec]:
+        """The tree and services for ``goal`` (validated), without touching the episode."""
+        if self._tree_factory is not None:
+            root, spec = self._tree_factory(goal), self.services
+        else:
+            slots = self._slots(goal) if callable(self._slots) else self._slots
+            root = build_tree(
+                self.tree_name, goal.granularity, self.config, slots=slots, registry=self.registry
+            )
+            spec = tree_services(self.tree_name, goal.granularity, registry=self.registry)
+        validate_tree(root, spec, source=f"tree {self.tree_name!r}")
+        return root, spec
+
+    def add_post_tick_handler(
+        self, handler: Callable[[py_trees.trees.BehaviourTree], None]
+    ) -> None:
+        """Call ``handler(tree)`` after every tick (kept across episodes; py_trees' hook)."""
+        self._post_tick.append(handler)
+        if self.tree is not None:
+            self.tree.add_post_tick_handler(handler)
+
     def reset(self, instruction: str, first: Observation, keep_world: bool = False) -> Goal:
         """Parse the instruction, build the tree for its granularity and fresh maps.
 
         ``keep_world=True`` (a later subtask of a multi-goal mission, LangMap's protocol) keeps
         the previous subtask's :class:`WorldModel`, QSSR and AVV when a world exists, and
-        resets only the per-goal state: the blacklist (an object rejected for one goal may be
-        the next goal's target), the AVV's per-candidate states, QSSR's per-candidate
-        verdicts, cached plans and the blackboard's candidate / accepted / frontier keys. The
-        tree is rebuilt for the new goal's granularity; a QSSR (AVV) is created when the new
-        tree needs one and none exists yet.
+        resets only their per-goal state (each service's ``reset_goal()``: the blacklist, the
+        AVV's per-candidate states, QSSR's per-candidate verdicts, cached plans) and the
+        blackboard's candidate / accepted / frontier keys. The tree is rebuilt for the new
+        goal's granularity; a QSSR (AVV) is created when the new tree needs one and none
+        exists yet.
         """
         self.perception.reset_episode()
         goal = self.perception.parse(instruction)
         self.goal = goal
-        self.root = (
-            self._tree_factory(goal)
-            if self._tree_factory
-            else build_tree(self.tree_name, goal.granularity, self.config)
-        )
-        for node in self.root.iterate():
-            node.setup(namespace=self.namespace)
+        root, spec = self.build(goal)
+        if self._bb is not None:
+            clear_namespace(self.namespace)
+        schema = tree_schema(root)
+        keys = list(schema.keys)
+        self._bb = TypedClient("runner", self.namespace, reads=keys, writes=keys, schema=schema)
+        self.root = root
+        for node in root.iterate():
+            node.setup(namespace=self.namespace, schema=schema)
+        self.tree = py_trees.trees.BehaviourTree(root)
+        for handler in self._post_tick:
+            self.tree.add_post_tick_handler(handler)
         keep = keep_world and self.world is not None
         if keep:
             assert self.world is not None
-            _reset_goal_state(self.world, self.qssr, self.avv)
+            self.world.reset_goal()
+            if self.qssr is not None:
+                self.qssr.reset_goal()
+            if self.avv is not None:
+                self.avv.reset_goal()
         else:
             self.world = WorldModel(
                 self.config, self.intrinsics, self.camera_height, self.depth_range, first.pose
@@ -106,11 +151,6 @@ class NavAgent:
             self.avv = None
         world = self.world
         assert world is not None
-        spec = (
-            tree_services(self.tree_name, goal.granularity)
-            if self._tree_factory is None
-            else self.services
-        )
         k = self.intrinsics
         if spec.qssr is not None and self.qssr is None:
             self.qssr = QSSR(
@@ -124,6 +164,7 @@ class NavAgent:
                 vfov_of(k.width, k.height, k.hfov_deg),
                 spec.avv,
             )
+        bb = self._bb
         for key in (
             "candidate",
             "accepted",
@@ -132,17 +173,22 @@ class NavAgent:
             "action",
             "verify_with",
             "pending_query",
+            "rejection",
         ):
-            self._bb.set(key, None)
-        self._bb.set("events", [])
-        self._bb.set("panorama", [])
-        self._bb.set("qssr", self.qssr)
-        self._bb.set("avv", self.avv)
-        self._bb.set("instruction", instruction)
-        self._bb.set("goal", goal)
-        self._bb.set("config", self.config)
-        self._bb.set("perception", self.perception)
-        self._bb.set("world", self.world)
+            bb.set(key, None)
+        bb.set("events", [])
+        bb.set("panorama", [])
+        # the concrete services handed over as their ports (mypy checks they satisfy them)
+        world_port: WorldPort = world
+        qssr_port: QSSRPort | None = self.qssr
+        avv_port: AVVPort | None = self.avv
+        bb.set("qssr", qssr_port)
+        bb.set("avv", avv_port)
+        bb.set("instruction", instruction)
+        bb.set("goal", goal)
+        bb.set("config", self.config)
+        bb.set("perception", self.perception)
+        bb.set("world", world_port)
         self.step = 0
         log.info(
             "agent %s: tree %s for %s goal %r%s",
@@ -154,15 +200,30 @@ class NavAgent:
         )
         return goal
 
+    @property
+    def name(self) -> str:
+        """The tree's name (what results record)."""
+        return self.tree_name
+
+    def start(self, episode: Episode, first: Observation, *, keep_world: bool = False) -> None:
+        """Begin an episode (the runner's :class:`~sapnav_bt.core.env.Agent` protocol)."""
+        self.reset(episode.instruction, first, keep_world=keep_world)
+
+    def model_calls(self) -> dict[str, int]:
+        """Model calls of this episode, by query type."""
+        stats = getattr(self.perception, "stats", None)
+        return dict(stats.calls()) if stats is not None else {}
+
     def act(self, observation: Observation) -> Action:
         """One tick: write the observation, tick the tree, read back exactly one action."""
-        if self.root is None:
+        if self.tree is None or self.root is None or self._bb is None:
             raise TreeError("NavAgent.act() before reset()")
-        self._bb.set("observation", observation)
-        self._bb.set("step", observation.step)
-        self._bb.set("action", None)
-        self.root.tick_once()
-        action = self._bb.get("action")
+        bb = self._bb
+        bb.set("observation", observation)
+        bb.set("step", observation.step)
+        bb.set("action", None)
+        self.tree.tick()
+        action = bb.get("action")
         if action is None:
             raise TreeError(
                 f"tick {observation.step} of tree {self.tree_name!r} produced no action "
@@ -170,9 +231,7 @@ class NavAgent:
             )
         assert self.world is not None
         self.world.note_action(observation.pose, Action(action))
-        record = TickRecord(observation.step, action, self.statuses())
-        for cb in self.tick_listeners:
-            cb(self, record)
+        self.last_tick = TickRecord(observation.step, Action(action), self.statuses())
         self.step += 1
         return Action(action)
 
@@ -187,8 +246,9 @@ class NavAgent:
         return str(py_trees.display.unicode_tree(self.root, show_status=True))
 
     def blackboard_value(self, key: str) -> object:
-        """Read any standard key of this agent's namespace (for runners and viz)."""
-        return self._bb.get(key)
+        """Read any key of this agent's namespace (for runners and viz; ``None`` before
+        the first reset)."""
+        return self._bb.get(key) if self._bb is not None else None
 
     def close(self) -> None:
         """Release this agent's blackboard namespace."""
@@ -199,26 +259,3 @@ class NavAgent:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-def _reset_goal_state(world: WorldModel, qssr: QSSR | None, avv: AVV | None) -> None:
-    """Forget what belonged to the previous goal; keep the maps, candidates and rooms."""
-    world.blacklist_store.clear()
-    world.controller.reset()
-    world.last_path = None
-    world._goal_memo = {}
-    world._last_pose = None
-    world._last_action = None
-    world._plan_bumped_at = 0
-    world.plan_version += 1  # the step counter restarts: force a replan
-    world._frontiers = None
-    if qssr is not None:
-        qssr.decisions.clear()
-        qssr.query.reset()
-    if avv is not None:
-        avv._states.clear()
-        avv.logs.clear()
-        avv.last_choice = None
-        avv.move_steps.clear()
-        avv.tried.clear()
-        avv.facing.clear()

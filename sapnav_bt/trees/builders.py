@@ -1,30 +1,30 @@
-"""Tree builders: every shipped tree, by name, for a granularity.
+"""The tree registry: every buildable tree, by name, for a granularity.
 
-``build_tree(name, granularity, config)`` returns the root of a fresh py_trees tree. Trees
-are assembled from the same leaves; baselines and ablations are other trees, not flags inside
-leaves. New trees register with :func:`register_tree`.
+``build_tree(name, granularity, config, slots=...)`` returns the root of a fresh py_trees
+tree. The shipped trees (``vlfm``, ``sapnav`` and the paper's ablations) are the tree files
+in ``sapnav_bt/trees/data`` — the one source of each shipped tree — registered when
+:mod:`sapnav_bt.trees` is imported. A registry is an object: :data:`TREES` is the default one
+every function here uses unless given another, and a user (or a test) can build a private
+:class:`TreeRegistry`, or :meth:`TreeRegistry.unregister` what it added.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+import inspect
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 
-import py_trees
 from py_trees.behaviour import Behaviour
-from py_trees.common import OneShotPolicy
 
 from ..avv.service import AVVVariant
-from ..behaviours.act import Approach, GiveUp, StepBudget
-from ..behaviours.candidate import DetectCandidate
-from ..behaviours.explore import Explore, InitialPanorama
-from ..behaviours.perceive import Perceive
 from ..core.config import SapNavConfig
 from ..core.errors import TreeError
 from ..core.types import Granularity
 from ..qssr.service import QSSRVariant
 
-TreeBuilder = Callable[[Granularity, SapNavConfig], Behaviour]
+Slots = Mapping[str, Behaviour | Sequence[Behaviour]]
+TreeBuilder = Callable[..., Behaviour]
+"""``builder(granularity, config)`` or ``builder(granularity, config, slots=...)``."""
 
 
 @dataclass(frozen=True)
@@ -39,7 +39,97 @@ def _no_services(_: Granularity) -> ServiceSpec:
     return ServiceSpec()
 
 
-_TREES: dict[str, tuple[TreeBuilder, str, Callable[[Granularity], ServiceSpec]]] = {}
+@dataclass(frozen=True)
+class TreeEntry:
+    """A registered tree: how to build it, one line about it, which services it needs."""
+
+    name: str
+    builder: TreeBuilder
+    description: str
+    services: Callable[[Granularity], ServiceSpec]
+    takes_slots: bool
+
+
+@dataclass
+class TreeRegistry:
+    """Trees by name. :data:`TREES` is the default; make your own to keep trees private."""
+
+    _trees: dict[str, TreeEntry] = field(default_factory=dict)
+
+    def register(
+        self,
+        name: str,
+        builder: TreeBuilder,
+        description: str = "",
+        services: Callable[[Granularity], ServiceSpec] | None = None,
+        *,
+        replace: bool = False,
+    ) -> None:
+        """Make a tree buildable by name.
+
+        ``services(granularity)`` says which services (QSSR, AVV variants) the agent must
+        provide for it (by default none). A builder that accepts a ``slots`` keyword gets the
+        user's slot fillings. Registering over an existing name needs ``replace=True``.
+        """
+        if name in self._trees and not replace:
+            raise TreeError(
+                f"a tree named {name!r} is already registered; pick another name or pass "
+                "replace=True"
+            )
+        try:
+            takes_slots = "slots" in inspect.signature(builder).parameters
+        except (TypeError, ValueError):
+            takes_slots = False
+        self._trees[name] = TreeEntry(
+            name, builder, description, services or _no_services, takes_slots
+        )
+
+    def unregister(self, name: str) -> None:
+        """Remove a tree (no error when it is not registered)."""
+        self._trees.pop(name, None)
+
+    def entry(self, name: str) -> TreeEntry:
+        """The registered tree ``name``; the error lists every registered name."""
+        try:
+            return self._trees[name]
+        except KeyError:
+            raise TreeError(
+                f"unknown tree {name!r}; choose from {', '.join(self.names())}"
+            ) from None
+
+    def names(self) -> list[str]:
+        """Every registered tree name, sorted."""
+        return sorted(self._trees)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._trees
+
+    def build(
+        self,
+        name: str,
+        granularity: Granularity | str,
+        config: SapNavConfig | None = None,
+        slots: Slots | None = None,
+    ) -> Behaviour:
+        """A fresh tree ``name`` for ``granularity`` (with ``slots`` filled, if given)."""
+        entry = self.entry(name)
+        try:
+            g = Granularity(granularity)
+        except ValueError:
+            raise TreeError(
+                f"unknown granularity {granularity!r}; choose from "
+                f"{', '.join(x.value for x in Granularity)}"
+            ) from None
+        cfg = config or SapNavConfig()
+        if slots:
+            if not entry.takes_slots:
+                raise TreeError(f"tree {name!r} has no slots (its builder takes none)")
+            return entry.builder(g, cfg, slots=slots)
+        return entry.builder(g, cfg)
+
+
+TREES = TreeRegistry()
+"""The default tree registry (the shipped trees and whatever a user registers)."""
 
 
 def register_tree(
@@ -47,88 +137,38 @@ def register_tree(
     builder: TreeBuilder,
     description: str = "",
     services: Callable[[Granularity], ServiceSpec] | None = None,
+    *,
+    replace: bool = False,
+    registry: TreeRegistry | None = None,
 ) -> None:
-    """Make a tree buildable by name (user packages add their own).
-
-    ``services(granularity)`` says which services (QSSR, AVV variants) the agent must put on
-    the blackboard for it; by default none.
-    """
-    _TREES[name] = (builder, description, services or _no_services)
+    """Register a tree in ``registry`` (default :data:`TREES`); see
+    :meth:`TreeRegistry.register`."""
+    (registry or TREES).register(name, builder, description, services, replace=replace)
 
 
-def tree_services(name: str, granularity: Granularity | str) -> ServiceSpec:
+def tree_services(
+    name: str, granularity: Granularity | str, registry: TreeRegistry | None = None
+) -> ServiceSpec:
     """The services tree ``name`` needs at ``granularity``."""
-    if name not in _TREES:
-        raise TreeError(f"unknown tree {name!r}; choose from {', '.join(tree_names())}")
-    return _TREES[name][2](Granularity(granularity))
+    return (registry or TREES).entry(name).services(Granularity(granularity))
 
 
-def tree_names() -> list[str]:
+def tree_names(registry: TreeRegistry | None = None) -> list[str]:
     """Names of every registered tree."""
-    return sorted(_TREES)
+    return (registry or TREES).names()
 
 
-def tree_description(name: str) -> str:
+def tree_description(name: str, registry: TreeRegistry | None = None) -> str:
     """One line about a tree."""
-    return _TREES[name][1]
+    return (registry or TREES).entry(name).description
 
 
 def build_tree(
-    name: str, granularity: Granularity | str, config: SapNavConfig | None = None
+    name: str,
+    granularity: Granularity | str,
+    config: SapNavConfig | None = None,
+    slots: Slots | None = None,
+    registry: TreeRegistry | None = None,
 ) -> Behaviour:
-    """A fresh tree ``name`` for ``granularity``."""
-    if name not in _TREES:
-        raise TreeError(f"unknown tree {name!r}; choose from {', '.join(tree_names())}")
-    g = Granularity(granularity)
-    return _TREES[name][0](g, config or SapNavConfig())
-
-
-def initial_panorama(turns: int = 12) -> Behaviour:
-    """The start-of-episode panorama, run once (OneShot on success)."""
-    return py_trees.decorators.OneShot(
-        name="InitialPanorama (once)",
-        child=InitialPanorama(turns=turns),
-        policy=OneShotPolicy.ON_SUCCESSFUL_COMPLETION,
-    )
-
-
-def build_vlfm(granularity: Granularity, config: SapNavConfig) -> Behaviour:
-    """The VLFM-style passive baseline.
-
-    Detect → approach the first confident detection of the goal category; the granularity's
-    goal text only shapes the value map's prompt. Room, region and attribute constraints are
-    ignored — that is the point of the baseline.
-
-    ::
-
-        VLFM (Sequence, no memory)
-        ├── Perceive
-        ├── InitialPanorama (once)
-        └── Act (Selector, no memory)
-            ├── StepBudget
-            ├── GoToCandidate (Sequence, no memory): DetectCandidate → Approach
-            ├── Explore
-            └── GiveUp
-    """
-    act = py_trees.composites.Selector(
-        name="Act",
-        memory=False,
-        children=[
-            StepBudget(),
-            py_trees.composites.Sequence(
-                name="GoToCandidate",
-                memory=False,
-                children=[DetectCandidate(min_score=0.0), Approach(key="candidate")],
-            ),
-            Explore(),
-            GiveUp(),
-        ],
-    )
-    return py_trees.composites.Sequence(
-        name=f"VLFM[{granularity.value}]",
-        memory=False,
-        children=[Perceive(), initial_panorama(), act],
-    )
-
-
-register_tree("vlfm", build_vlfm, "VLFM-style passive baseline: detect, approach, stop")
+    """A fresh tree ``name`` for ``granularity``; see :meth:`TreeRegistry.build`."""
+    return (registry or TREES).build(name, granularity, config, slots)

@@ -8,15 +8,15 @@
     root = build_from_file(tf, "room", config)   # a fresh py_trees tree
     register_tree_file("my-tree.yaml")           # now NavAgent("my-tree", ...) / bench use it
 
-The shipped trees (``vlfm``, ``sapnav`` and its seven ablations) are in
-``sapnav_bt/trees/data/*.yaml``; they build node-for-node the same trees as the Python
-builders, which stay the registered defaults.
+The shipped trees (``vlfm``, ``sapnav`` and its seven ablations) are the files
+``sapnav_bt/trees/data/*.yaml``: the one source of each shipped tree (the ablations
+``extends: sapnav`` and replace the subtrees they change).
 """
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -31,7 +31,7 @@ from ..core.config import SapNavConfig
 from ..core.errors import TreeError
 from ..core.types import Granularity
 from ..qssr.service import QSSRVariant
-from .builders import ServiceSpec, register_tree, tree_names
+from .builders import ServiceSpec, TreeRegistry, register_tree
 from .registry import DECORATORS, LEAVES, PARALLEL_POLICIES, REQUIRED, LeafSpec
 from .spec import (
     AVVSpec,
@@ -48,6 +48,7 @@ log = logging.getLogger(__name__)
 
 DATA_DIR = Path(__file__).with_name("data")
 GRANULARITY_PLACEHOLDER = "{granularity}"
+TREE_PLACEHOLDER = "{tree}"
 
 
 # -- loading ------------------------------------------------------------------------------
@@ -74,9 +75,61 @@ def loads_tree_file(text: str, source: str = "<tree file>") -> TreeFile:
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
         problem = getattr(exc, "problem", None) or str(exc)
         raise TreeFileError(f"YAML syntax error: {where}{problem}", path=source) from None
-    tree_file = parse_tree_file(data, source)
+    tree_file = resolve_extends(parse_tree_file(data, source), source)
     check_tree_file(tree_file, source)
     return tree_file
+
+
+def resolve_extends(tree_file: TreeFile, source: str, _seen: tuple[str, ...] = ()) -> TreeFile:
+    """The file with its ``extends`` applied (the base is loaded and merged; chains allowed).
+
+    ``extends`` names a shipped tree (``sapnav``) or a path relative to ``source``'s folder.
+    The extending file replaces the base's services, description and granularities when it
+    sets them, the subtrees it names, and the root when it has one.
+    """
+    if tree_file.extends is None:
+        return tree_file
+    ref = tree_file.extends
+    local = Path(source).parent / ref if source and not source.startswith("<") else Path(ref)
+    if ref.endswith((".yaml", ".yml")) and local.is_file():
+        base_path = local
+    elif (DATA_DIR / f"{ref}.yaml").is_file():
+        base_path = DATA_DIR / f"{ref}.yaml"
+    else:
+        choices = ", ".join(p.stem for p in shipped_tree_files())
+        raise TreeFileError(
+            f"extends: {ref!r} is neither a tree file next to this one nor a shipped tree "
+            f"({choices})",
+            path=source,
+            field="extends",
+        )
+    key = str(base_path.resolve())
+    if key in _seen:
+        raise TreeFileError(f"extends cycle through {base_path}", path=source, field="extends")
+    try:
+        base_data = yaml.safe_load(base_path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise TreeFileError(
+            f"extends: cannot read {base_path}: {exc}", path=source, field="extends"
+        ) from None
+    base = resolve_extends(
+        parse_tree_file(base_data, str(base_path)), str(base_path), (*_seen, key)
+    )
+    given = tree_file.model_fields_set
+    merged = base.model_copy(
+        update={
+            "name": tree_file.name,
+            "extends": None,
+            "description": tree_file.description if "description" in given else base.description,
+            "granularities": (
+                tree_file.granularities if "granularities" in given else base.granularities
+            ),
+            "services": tree_file.services if "services" in given else base.services,
+            "subtrees": {**base.subtrees, **tree_file.subtrees},
+            "root": tree_file.root if tree_file.root is not None else base.root,
+        }
+    )
+    return merged
 
 
 def shipped_tree_files() -> list[Path]:
@@ -143,10 +196,12 @@ class _Checker:
                     f"({', '.join(x.value for x in self.tree_file.granularities)})",
                 )
         for name, node in self.tree_file.subtrees.items():
+            if node is None:
+                continue
             self.stack = [name]
             self.node(node, f"subtrees.{name}")
         self.stack = []
-        self.node(self.tree_file.root, "root")
+        self.node(self.tree_file.root_node, "root")
 
     def node(self, node: Node, path: str) -> None:
         kind = node.kind
@@ -201,6 +256,11 @@ class _Checker:
                     f"unknown parameter {pname!r} of {body.type}; valid: {valid}",
                 )
             ptype, _ = spec.params[pname]
+            if _is_config_ref(value):
+                try:
+                    value = _config_value(value["config"], SapNavConfig())
+                except ValueError as exc:
+                    raise self.fail(f"{path}.params.{pname}", str(exc)) from None
             choices = spec.choices.get(pname)
             if choices is not None:
                 if value not in choices:
@@ -269,13 +329,17 @@ class _Builder:
     granularity: Granularity
     config: SapNavConfig
     source: str
+    slots: Mapping[str, Sequence[Behaviour]] = field(default_factory=dict)
     named: dict[str, list[Behaviour]] = field(default_factory=dict)
+    used_slots: set[str] = field(default_factory=set)
 
     def fail(self, path: str, message: str) -> TreeFileError:
         return TreeFileError(f"{path}: {message}", path=self.source, field=path)
 
     def name(self, text: str) -> str:
-        return text.replace(GRANULARITY_PLACEHOLDER, self.granularity.value)
+        return text.replace(GRANULARITY_PLACEHOLDER, self.granularity.value).replace(
+            TREE_PLACEHOLDER, self.tree_file.name
+        )
 
     def build(self, node: Node, path: str) -> Behaviour:
         built = list(self.nodes(node, path))
@@ -302,7 +366,15 @@ class _Builder:
                 yield from self.nodes(node.when.node, f"{here}.node")
             return
         if node.subtree is not None:
-            yield from self.nodes(self.tree_file.subtrees[node.subtree], f"subtrees.{node.subtree}")
+            sub = self.tree_file.subtrees[node.subtree]
+            if sub is not None:
+                yield from self.nodes(sub, f"subtrees.{node.subtree}")
+            return
+        if node.slot is not None:
+            self.used_slots.add(node.slot)
+            for filled in self.slots.get(node.slot, ()):
+                self.named.setdefault(filled.name, []).append(filled)
+                yield filled
             return
         if node.sequence is not None:
             body = node.sequence
@@ -334,12 +406,19 @@ class _Builder:
         elif node.decorator is not None:
             dec = node.decorator
             spec = DECORATORS[dec.type]
-            kwargs = {k: spec.convert(k, v) for k, v in dec.params.items()}
+            kwargs = {
+                k: spec.convert(
+                    k, _config_value(v["config"], self.config) if _is_config_ref(v) else v
+                )
+                for k, v in dec.params.items()
+            }
             for pname, (_, default) in spec.params.items():
                 if pname not in kwargs and default is not REQUIRED:
                     kwargs[pname] = spec.convert(pname, default)
             child = self.build(dec.child, f"{here}.child")
-            result = spec.cls(name=self.name(dec.name or dec.type), child=child, **kwargs)
+            if dec.name is not None or not spec.names_itself:
+                kwargs["name"] = self.name(dec.name or dec.type)
+            result = spec.cls(child=child, **kwargs)
         else:
             assert node.leaf is not None
             result = self.leaf(node, here)
@@ -396,8 +475,14 @@ def build_from_file(
     config: SapNavConfig | None = None,
     *,
     source: str | None = None,
+    slots: Mapping[str, Behaviour | Sequence[Behaviour]] | None = None,
 ) -> Behaviour:
-    """A fresh tree from ``tree_file`` for ``granularity``."""
+    """A fresh tree from ``tree_file`` for ``granularity``.
+
+    ``slots`` fills the file's named insertion points (``{slot: before_explore}``) with
+    nodes, one or a list each; a slot left unfilled stands for no node, and naming a slot
+    the tree does not have is an error.
+    """
     try:
         g = Granularity(granularity)
     except ValueError:
@@ -413,8 +498,42 @@ def build_from_file(
             path=src,
             field="granularities",
         )
-    builder = _Builder(tree_file, g, config or SapNavConfig(), src)
-    return builder.build(tree_file.root, "root")
+    filled: dict[str, list[Behaviour]] = {
+        k: [v] if isinstance(v, Behaviour) else list(v) for k, v in (slots or {}).items()
+    }
+    builder = _Builder(tree_file, g, config or SapNavConfig(), src, filled)
+    root = builder.build(tree_file.root_node, "root")
+    unknown = sorted(set(filled) - builder.used_slots)
+    if unknown:
+        raise TreeError(
+            f"tree {tree_file.name!r} has no slot {', '.join(map(repr, unknown))} at "
+            f"{g.value!r}; its slots: {', '.join(sorted(tree_slots(tree_file))) or 'none'}"
+        )
+    return root
+
+
+def tree_slots(tree_file: TreeFile) -> set[str]:
+    """The names of every slot in a tree file."""
+    found: set[str] = set()
+
+    def walk(node: Node | None) -> None:
+        if node is None:
+            return
+        if node.slot is not None:
+            found.add(node.slot)
+        for body in (node.sequence, node.selector, node.parallel):
+            if body is not None:
+                for child in body.children:
+                    walk(child)
+        if node.decorator is not None:
+            walk(node.decorator.child)
+        if node.when is not None:
+            walk(node.when.node)
+
+    for sub in tree_file.subtrees.values():
+        walk(sub)
+    walk(tree_file.root)
+    return found
 
 
 def _qssr(spec: QSSRSpec | None) -> QSSRVariant | None:
@@ -443,30 +562,46 @@ def file_services(tree_file: TreeFile) -> Callable[[Granularity], ServiceSpec]:
 
 
 def register_tree_file(
-    path: str | Path | TreeFile, name: str | None = None, *, replace: bool = False
+    path: str | Path | TreeFile,
+    name: str | None = None,
+    *,
+    replace: bool = False,
+    registry: TreeRegistry | None = None,
 ) -> str:
     """Register a tree file under its ``name`` (or ``name``) with its services.
 
     Then ``NavAgent(name, ...)``, ``build_tree(name, ...)``, ``sapnav run --tree`` and the
-    bench can use it. Registering over an existing tree (e.g. a built-in) needs
+    bench can use it. Registering over an existing tree (e.g. a shipped one) needs
     ``replace=True``. Returns the registered name.
     """
     if isinstance(path, TreeFile):
-        tree_file, source = path, f"tree file {path.name!r}"
+        source = f"tree file {path.name!r}"
+        tree_file = resolve_extends(path, source)
+        check_tree_file(tree_file, source)
     else:
         tree_file, source = load_tree_file(path), str(path)
     key = name or tree_file.name
-    if key in tree_names() and not replace:
-        raise TreeError(
-            f"a tree named {key!r} is already registered; pass name=... or replace=True"
-        )
 
-    def builder(g: Granularity, c: SapNavConfig) -> Behaviour:
-        return build_from_file(tree_file, g, c, source=source)
+    def builder(
+        g: Granularity, c: SapNavConfig, slots: Mapping[str, Any] | None = None
+    ) -> Behaviour:
+        return build_from_file(tree_file, g, c, source=source, slots=slots)
 
-    register_tree(key, builder, tree_file.description, services=file_services(tree_file))
-    log.info("registered tree %r from %s", key, source)
+    register_tree(
+        key,
+        builder,
+        tree_file.description,
+        services=file_services(tree_file),
+        replace=replace,
+        registry=registry,
+    )
+    log.debug("registered tree %r from %s", key, source)
     return key
+
+
+def register_shipped_trees(registry: TreeRegistry | None = None) -> list[str]:
+    """Register every shipped tree file (``vlfm``, ``sapnav`` and its ablations)."""
+    return [register_tree_file(p, replace=True, registry=registry) for p in shipped_tree_files()]
 
 
 def node_path_names(root: Behaviour) -> list[str]:

@@ -70,7 +70,7 @@ def save_world(agent: NavAgent, directory: str | Path, scene: str | None = None)
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     maps = world.maps
-    fills: dict[str, Any] = getattr(maps, "_fills", {})
+    fills: dict[str, Any] = maps.fills
     layers = {name: np.ascontiguousarray(maps[name]) for name in maps.layer_names}
     np.savez_compressed(d / MAPS, **layers)  # type: ignore[arg-type]
     rooms: list[dict[str, Any]] = []
@@ -246,7 +246,7 @@ def load_world(agent: NavAgent, directory: str | Path, scene: str | None = None)
     maps.version += 1
     world.version += 1
     world.plan_version += 1
-    world._frontiers = None
+    world.invalidate_frontiers()
     restored = 0
     if agent.qssr is not None:
         memory = agent.qssr.memory
@@ -264,7 +264,7 @@ def load_world(agent: NavAgent, directory: str | Path, scene: str | None = None)
         memory.version += 1
         seg = agent.qssr.segmenter
         if "room_id" in layers and layers["room_id"].size:
-            seg._next_id = max(seg._next_id, int(layers["room_id"].max()) + 1)
+            seg.reserve_ids(int(layers["room_id"].max()) + 1)
     elif manifest["rooms"]:
         log.warning(
             "load_world: the agent has no QSSR; %d room types not restored", len(manifest["rooms"])

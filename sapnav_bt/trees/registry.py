@@ -30,9 +30,13 @@ from py_trees.common import OneShotPolicy, ParallelPolicy, Status
 from ..behaviours.act import Approach, GiveUp, StepBudget
 from ..behaviours.avv_leaves import (
     AcceptCandidate,
+    Blacklist,
     GoToAccepted,
-    RepositionRetry,
+    Reposition,
+    RepositionAttempts,
     SufficiencyCheck,
+    UseBestView,
+    UseCurrentView,
     Verify,
 )
 from ..behaviours.candidate import DetectCandidate
@@ -218,9 +222,12 @@ BUILTIN_LEAVES: tuple[type[Behaviour], ...] = (
     SpatialQuery,
     GoToCandidateRoom,
     SufficiencyCheck,
-    RepositionRetry,
+    Reposition,
+    UseBestView,
+    UseCurrentView,
     Verify,
     AcceptCandidate,
+    Blacklist,
     GoToAccepted,
 )
 
@@ -261,6 +268,8 @@ class DecoratorSpec:
     cls: type[py_trees.decorators.Decorator]
     params: Mapping[str, tuple[type, Any]] = field(default_factory=dict)
     choices: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    names_itself: bool = False
+    """The class picks its own default name from its parameters (``Retry ×3``)."""
 
     def convert(self, param: str, value: Any) -> Any:
         """The constructor value of ``param`` given the file's ``value``."""
@@ -286,6 +295,9 @@ DECORATORS: dict[str, DecoratorSpec] = {
     "Condition": DecoratorSpec(
         "Condition", _d.Condition, {"status": (str, "success")}, {"status": STATUSES}
     ),
+    "RepositionAttempts": DecoratorSpec(
+        "RepositionAttempts", RepositionAttempts, {"attempts": (int, 3)}, names_itself=True
+    ),
     **{
         c.__name__: _plain(c)
         for c in (
@@ -300,7 +312,8 @@ DECORATORS: dict[str, DecoratorSpec] = {
         )
     },
 }
-"""Decorators by name (those of py_trees 2.6 that need no callables or blackboard keys)."""
+"""Decorators by name: those of py_trees 2.6 that need no callables or blackboard keys, and
+sapnav-bt's ``RepositionAttempts`` (AVV's visible ×N retry)."""
 
 
 def decorator_params(node: py_trees.decorators.Decorator) -> dict[str, Any]:

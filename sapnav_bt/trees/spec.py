@@ -10,12 +10,21 @@ defines reusable ``subtrees`` and a ``root`` node. A node is a mapping with exac
     {leaf: {type: <registered leaf>, name?, params: {...}}}
     {subtree: <name of an entry of subtrees>}
     {when: {granularity: [room, region], node: node}}
+    {slot: <slot name>}
+
+A ``slot`` is a named insertion point: the nodes a user plugs in when building the tree
+(``build_tree("sapnav", "room", slots={"before_explore": my_leaf})``), or nothing. A subtree
+whose value is ``null`` stands for no node (an ablation removes a part that way). A file may
+``extends: <shipped tree name or path>``: it starts from that file and replaces its
+``services``, ``description``, ``granularities``, any ``subtrees`` it names and, if given,
+``root`` — the paper's ablations are such files.
 
 A leaf parameter is a plain value, ``{config: avv.min_candidate_score}`` (read from the
 ``SapNavConfig`` the tree is built with) or ``{ref: NodeName}`` (another node of the same
-tree, built earlier, e.g. ``GoToCandidateRoom``'s ``query``). Names may contain
-``{granularity}``. The JSON Schema (:func:`tree_file_schema`) is shipped as
-``sapnav_bt/trees/data/tree-file.schema.json`` for editors.
+tree, built earlier). Decorator parameters take plain values or ``{config: ...}``. Names may
+contain ``{granularity}`` and ``{tree}`` (the tree's name). The JSON Schema
+(:func:`tree_file_schema`) is shipped as ``sapnav_bt/trees/data/tree-file.schema.json`` for
+editors.
 """
 
 from __future__ import annotations
@@ -39,6 +48,7 @@ NODE_KINDS: tuple[str, ...] = (
     "leaf",
     "subtree",
     "when",
+    "slot",
 )
 SCHEMA_PATH = Path(__file__).with_name("data") / "tree-file.schema.json"
 SCHEMA_ID = "https://sapnav-bt.invalid/schemas/tree-file.schema.json"
@@ -163,6 +173,9 @@ class Node(_Strict):
     leaf: LeafBody | None = None
     subtree: str | None = Field(default=None, description="the name of an entry of subtrees")
     when: WhenBody | None = None
+    slot: str | None = Field(
+        default=None, description="a named insertion point, filled when the tree is built"
+    )
 
     @model_validator(mode="before")
     @classmethod
@@ -214,15 +227,37 @@ class TreeFile(_Strict):
     )
 
     name: str = Field(description="the tree's registered name (sapnav tree list)")
+    extends: str | None = Field(
+        default=None,
+        description="a shipped tree's name or a tree file's path (relative to this file) to "
+        "start from; this file replaces its services, description, granularities, the "
+        "subtrees it names and, if given, its root",
+    )
     description: str = ""
     granularities: list[Granularity] = Field(
         default_factory=lambda: list(ALL_GRANULARITIES), min_length=1
     )
     services: Services = Field(default_factory=Services)
-    subtrees: dict[str, Node] = Field(
-        default_factory=dict, description="named reusable nodes, used as {subtree: name}"
+    subtrees: dict[str, Node | None] = Field(
+        default_factory=dict,
+        description="named reusable nodes, used as {subtree: name}; null = no node",
     )
-    root: Node
+    root: Node | None = Field(default=None, description="required unless the file extends one")
+
+    @model_validator(mode="after")
+    def _root_or_extends(self) -> TreeFile:
+        if self.root is None and self.extends is None:
+            raise PydanticCustomError(
+                "missing_root", "a tree file needs a root (or extends another file)", {}
+            )
+        return self
+
+    @property
+    def root_node(self) -> Node:
+        """The root (after ``extends`` was resolved)."""
+        if self.root is None:
+            raise TreeFileError(f"tree {self.name!r} has no root (extends was not resolved)")
+        return self.root
 
 
 def format_loc(loc: tuple[int | str, ...]) -> str:

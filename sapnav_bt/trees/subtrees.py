@@ -12,10 +12,9 @@ leaves a tree file would (including leaves from ``sapnav_bt.leaves`` entry point
         selector("Act", leaf("StepBudget"), leaf("Explore"), leaf("GiveUp")),
     )
 
-The SAP-Nav parts: :func:`check_candidate` (the ``CheckCandidate`` sequence),
-:func:`find_object` (the ``Act`` selector: CheckCandidate and acting) and
-:func:`sapnav_tree` (the whole tree) build node for node what
-:func:`sapnav_bt.trees.sapnav.build_sapnav_tree` builds.
+The shipped trees themselves are tree files (``sapnav_bt/trees/data``); to extend one, fill
+its slots (``build_tree("sapnav", "room", slots={"before_explore": leaf("MyLeaf")})``)
+rather than rebuilding it here.
 """
 
 from __future__ import annotations
@@ -25,14 +24,8 @@ from typing import Any
 import py_trees
 from py_trees.behaviour import Behaviour
 
-from ..avv.service import AVVVariant
-from ..core.config import SapNavConfig
 from ..core.errors import TreeError
-from ..core.types import Granularity
-from ..qssr.service import QSSRVariant
 from .registry import DECORATORS, LEAVES, PARALLEL_POLICIES, REQUIRED
-
-SPATIAL_LEVELS = (Granularity.ROOM, Granularity.REGION)
 
 
 def leaf(type_name: str, name: str | None = None, **params: Any) -> Behaviour:
@@ -99,94 +92,6 @@ def decorator(
             raise TreeError(f"{type_name} needs parameter {pname!r}")
         else:
             kwargs[pname] = spec.convert(pname, default)
-    return spec.cls(name=name or type_name, child=child, **kwargs)
-
-
-# -- SAP-Nav subtrees ---------------------------------------------------------------------
-def initial_panorama(turns: int = 12) -> Behaviour:
-    """The start-of-episode panorama, once (OneShot on successful completion)."""
-    return decorator(
-        "OneShot",
-        leaf("InitialPanorama", turns=turns),
-        name="InitialPanorama (once)",
-        policy="on_successful_completion",
-    )
-
-
-def sufficient(avv: AVVVariant) -> Behaviour | None:
-    """The sufficiency branch for an AVV variant (``None`` without SE and VS)."""
-    if avv.se and avv.vs:
-        return selector(
-            "Sufficient?", leaf("SufficiencyCheck"), leaf("RepositionRetry"), memory=True
-        )
-    if avv.vs:
-        return leaf("RepositionRetry")
-    if avv.se:
-        return leaf("SufficiencyCheck")
-    return None
-
-
-def _spatial(granularity: Granularity, qssr: QSSRVariant | None) -> bool:
-    return qssr is not None and Granularity(granularity) in SPATIAL_LEVELS
-
-
-def check_candidate(
-    granularity: Granularity | str,
-    config: SapNavConfig,
-    qssr: QSSRVariant | None,
-    avv: AVVVariant,
-    query: Behaviour | None = None,
-) -> Behaviour:
-    """``CheckCandidate`` (Sequence with memory): detect → spatial query → sufficient? →
-    verify (or accept) → first approach step. ``query`` is the SpatialQuery to use (made
-    here at room/region when not given)."""
-    g = Granularity(granularity)
-    children = [leaf("DetectCandidate", min_score=config.avv.min_candidate_score)]
-    if _spatial(g, qssr):
-        children.append(query if query is not None else leaf("SpatialQuery"))
-    suff = sufficient(avv)
-    if suff is not None:
-        children.append(suff)
-    children.append(leaf("Verify") if avv.tv else leaf("AcceptCandidate"))
-    children.append(leaf("GoToAccepted", name="GoToAccepted (first step)"))
-    return sequence("CheckCandidate", *children, memory=True)
-
-
-def find_object(
-    granularity: Granularity | str,
-    config: SapNavConfig,
-    qssr: QSSRVariant | None = None,
-    avv: AVVVariant | None = None,
-) -> Behaviour:
-    """The ``Act`` selector: step budget, room snapshot, accepted target, CheckCandidate,
-    candidate's room, exploration, give up — the CheckCandidate-and-act part of SAP-Nav."""
-    g = Granularity(granularity)
-    avv = avv if avv is not None else AVVVariant()
-    spatial = _spatial(g, qssr)
-    query = leaf("SpatialQuery") if spatial else None
-    act = [leaf("StepBudget")]
-    if spatial and qssr is not None and qssr.snapshots:
-        act.append(leaf("RoomSnapshot"))
-    act += [leaf("GoToAccepted"), check_candidate(g, config, qssr, avv, query=query)]
-    if query is not None:
-        act.append(leaf("GoToCandidateRoom", query=query))
-    act += [leaf("Explore"), leaf("GiveUp")]
-    return selector("Act", *act)
-
-
-def sapnav_tree(
-    granularity: Granularity | str,
-    config: SapNavConfig | None = None,
-    qssr: QSSRVariant | None = None,
-    avv: AVVVariant | None = None,
-    name: str = "SAP-Nav",
-) -> Behaviour:
-    """A whole SAP-Nav tree: ``Perceive → InitialPanorama (once) → Act``."""
-    g = Granularity(granularity)
-    cfg = config or SapNavConfig()
-    return sequence(
-        f"{name}[{g.value}]",
-        leaf("Perceive"),
-        initial_panorama(),
-        find_object(g, cfg, qssr, avv),
-    )
+    if name is not None or not spec.names_itself:
+        kwargs["name"] = name or type_name
+    return spec.cls(child=child, **kwargs)

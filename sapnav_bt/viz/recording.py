@@ -359,7 +359,7 @@ class EpisodeRecorder:
     def _log_stats(self, nav: NavAgent) -> None:
         rec = self.rec
         world = nav.world
-        rec.log("stats/model_calls", rr.Scalars(float(nav.perception.stats.total_calls())))
+        rec.log("stats/model_calls", rr.Scalars(float(sum(nav.model_calls().values()))))
         if world is not None:
             fronts = _cached_frontiers(world)
             if fronts is not None:
@@ -682,8 +682,7 @@ def _cached_frontiers(world: WorldModel) -> list[Frontier] | None:
     against its previous call), so the recorder never triggers an extraction itself:
     recording must not change what the agent does.
     """
-    cached = getattr(world, "_frontiers", None)
-    return cached if isinstance(cached, list) else None
+    return world.cached_frontiers
 
 
 def _footprint_xy(nav: NavAgent) -> tuple[F64, F64] | None:

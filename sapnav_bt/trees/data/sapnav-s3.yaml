@@ -1,61 +1,12 @@
-# ablation: QSSR S3 only
-# One file for all four granularities: `when` nodes add the QSSR leaves at room/region.
-# Schema: sapnav_bt/trees/data/tree-file.schema.json (sapnav tree schema).
+# ablation (Table 3): QSSR S3 only — the sub-room field types the candidate; no rooms,
+# no snapshots.
 # yaml-language-server: $schema=./tree-file.schema.json
 name: sapnav-s3
+extends: sapnav
 description: "ablation: QSSR S3 only"
-granularities: [scene, room, region, instance]
 services:
   qssr: {segmentation: false, snapshots: false, field: true}
   avv: {se: true, vs: true, tv: true}
-  at:                         # no spatial constraint at these levels: no QSSR
-    scene: {qssr: null}
-    instance: {qssr: null}
+  at: {scene: {qssr: null}, instance: {qssr: null}}
 subtrees:
-  initial_panorama:            # 12 x 30 deg turns, once per episode
-    decorator:
-      type: OneShot
-      name: InitialPanorama (once)
-      params: {policy: on_successful_completion}
-      child: {leaf: {type: InitialPanorama, params: {turns: 12}}}
-  sufficient:                  # SE, else VS (reposition x3)
-    selector:
-      name: Sufficient?
-      memory: true
-      children:
-        - leaf: {type: SufficiencyCheck}
-        - leaf: {type: RepositionRetry}
-  check_candidate:             # memory: a reposition resumes where it was
-    sequence:
-      name: CheckCandidate
-      memory: true
-      children:
-        - leaf: {type: DetectCandidate, params: {min_score: {config: avv.min_candidate_score}}}
-        - when: {granularity: [room, region], node: {leaf: {type: SpatialQuery}}}
-        - subtree: sufficient
-        - leaf: {type: Verify}
-        - leaf: {type: GoToAccepted, name: GoToAccepted (first step)}
-  find_object:                 # priorities re-evaluated every tick
-    selector:
-      name: Act
-      memory: false
-      children:
-        - leaf: {type: StepBudget}
-        - leaf: {type: GoToAccepted}
-        - subtree: check_candidate
-        - when:
-            granularity: [room, region]
-            node:
-              leaf:
-                type: GoToCandidateRoom
-                params: {query: {ref: SpatialQuery}}  # the SpatialQuery above
-        - leaf: {type: Explore}
-        - leaf: {type: GiveUp}
-root:
-  sequence:
-    name: "sapnav-s3[{granularity}]"
-    memory: false             # Perceive runs every tick
-    children:
-      - leaf: {type: Perceive}
-      - subtree: initial_panorama
-      - subtree: find_object
+  room_snapshot: null

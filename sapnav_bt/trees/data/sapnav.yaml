@@ -1,5 +1,6 @@
-# SAP-Nav: QSSR (S1+S2+S3) and AVV (SE+VS+TV)
-# One file for all four granularities: `when` nodes add the QSSR leaves at room/region.
+# SAP-Nav: QSSR (S1+S2+S3) and AVV (SE+VS+TV) — the one source of the SAP-Nav tree.
+# One file for all four granularities: `when` nodes add the QSSR parts at room/region.
+# The paper's ablations (sapnav-*.yaml) extend this file and replace the subtrees they change.
 # Schema: sapnav_bt/trees/data/tree-file.schema.json (sapnav tree schema).
 # yaml-language-server: $schema=./tree-file.schema.json
 name: sapnav
@@ -18,43 +19,73 @@ subtrees:
       name: InitialPanorama (once)
       params: {policy: on_successful_completion}
       child: {leaf: {type: InitialPanorama, params: {turns: 12}}}
-  sufficient:                  # SE, else VS (reposition x3)
+  room_snapshot:               # S2: first-entry and expansion snapshots
+    leaf: {type: RoomSnapshot}
+  spatial_query:               # QSSR: room type / region VQA; a "no" is blacklisted
+    selector:
+      name: SpatialQuery?
+      memory: false
+      children:
+        - leaf: {type: SpatialQuery}
+        - leaf: {type: Blacklist, name: Blacklist (spatial)}
+  go_to_candidate_room:        # a candidate of unknown room: go closer so QSSR learns it
+    leaf: {type: GoToCandidateRoom}
+  sufficient:                  # SE; else up to 3 repositions (VS); else the best-s view
     selector:
       name: Sufficient?
       memory: true
       children:
         - leaf: {type: SufficiencyCheck}
-        - leaf: {type: RepositionRetry}
+        - decorator:
+            type: RepositionAttempts
+            params: {attempts: {config: avv.max_repositions}}
+            child:
+              sequence:
+                name: Reposition → SufficiencyCheck
+                memory: true
+                children:
+                  - leaf: {type: Reposition}
+                  - leaf: {type: SufficiencyCheck, name: SufficiencyCheck at v*}
+        - leaf: {type: UseBestView}
+  verify:                      # TV: category and attributes
+    leaf: {type: Verify}
+  decide:                      # accept and approach, or remember the rejection
+    selector:
+      name: Decide
+      memory: true
+      children:
+        - sequence:
+            name: Accept
+            memory: true
+            children:
+              - subtree: verify
+              - leaf: {type: GoToAccepted, name: Approach}
+        - leaf: {type: Blacklist}
   check_candidate:             # memory: a reposition resumes where it was
     sequence:
       name: CheckCandidate
       memory: true
       children:
         - leaf: {type: DetectCandidate, params: {min_score: {config: avv.min_candidate_score}}}
-        - when: {granularity: [room, region], node: {leaf: {type: SpatialQuery}}}
+        - when: {granularity: [room, region], node: {subtree: spatial_query}}
         - subtree: sufficient
-        - leaf: {type: Verify}
-        - leaf: {type: GoToAccepted, name: GoToAccepted (first step)}
+        - subtree: decide
   find_object:                 # priorities re-evaluated every tick
     selector:
       name: Act
       memory: false
       children:
         - leaf: {type: StepBudget}
-        - when: {granularity: [room, region], node: {leaf: {type: RoomSnapshot}}}
+        - when: {granularity: [room, region], node: {subtree: room_snapshot}}
         - leaf: {type: GoToAccepted}
         - subtree: check_candidate
-        - when:
-            granularity: [room, region]
-            node:
-              leaf:
-                type: GoToCandidateRoom
-                params: {query: {ref: SpatialQuery}}  # the SpatialQuery above
+        - when: {granularity: [room, region], node: {subtree: go_to_candidate_room}}
+        - slot: before_explore  # your behaviours go here (build_tree(..., slots={...}))
         - leaf: {type: Explore}
         - leaf: {type: GiveUp}
 root:
   sequence:
-    name: "sapnav[{granularity}]"
+    name: "{tree}[{granularity}]"
     memory: false             # Perceive runs every tick
     children:
       - leaf: {type: Perceive}

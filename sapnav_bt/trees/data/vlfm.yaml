@@ -33,5 +33,6 @@ root:
           children:
             - leaf: {type: StepBudget}
             - subtree: go_to_candidate
+            - slot: before_explore  # your behaviours go here (build_tree(..., slots={...}))
             - leaf: {type: Explore}
             - leaf: {type: GiveUp}
