@@ -74,10 +74,17 @@ def main() -> int:
     ep_file = out / "subset.jsonl"
     ep_file.write_text("".join(json.dumps(e) + "\n" for e in subset))
     profile = records[0]["profile"]
+    suite = json.loads((ref / "suite.json").read_text()) if (ref / "suite.json").is_file() else {}
+    extra: list[str] = []
+    if "camera" in suite:  # the suite's camera size, as `--suite` would apply it
+        cfg = out / "camera.yaml"
+        cam = suite["camera"]
+        cfg.write_text(f"camera:\n  width: {cam['width']}\n  height: {cam['height']}\n")
+        extra = ["--config", str(cfg)]
     cmd = [
         sys.executable, "-m", "sapnav_bt.cli", "bench", "--episodes", str(ep_file),
         "--variants", ",".join(variants), "--workers", str(a.workers),
-        "--profile", profile, "--out", str(out / "run"), "--quiet",
+        "--profile", profile, "--out", str(out / "run"), "--quiet", *extra,
     ]
     print(f"{len(subset)} episodes x {len(variants)} variants -> {out}", flush=True)
     subprocess.run(cmd, check=False)

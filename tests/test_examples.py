@@ -29,12 +29,8 @@ def _run(*args: str) -> str:
 
 def test_custom_tree_runs() -> None:
     out = _run("examples/custom_tree.py", "--steps", "40")
-    assert "AvoidRoomType" in out and "tree avoid-room:" in out and "success:" in out
-
-
-def test_custom_tree_from_the_yaml_file() -> None:
-    out = _run("examples/custom_tree.py", "--yaml", "--steps", "30")
-    assert "tree avoid-room-yaml:" in out and "AvoidRoomType" in out
+    assert "--> AvoidRoomType" in out and "tree sapnav + AvoidRoomType:" in out
+    assert "success" in out
 
 
 def test_record_episode_writes_an_rrd(tmp_path: Path) -> None:

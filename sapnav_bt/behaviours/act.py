@@ -20,7 +20,8 @@ class Approach(SapNavBehaviour):
     """
 
     PORTS: ClassVar[tuple[str, ...]] = ("world",)
-    READS: ClassVar[tuple[str, ...]] = ("observation", "config", "candidate", "accepted")
+    READS: ClassVar[tuple[str, ...]] = ("observation", "config")
+    OPTIONAL_READS: ClassVar[tuple[str, ...]] = ("candidate", "accepted")
     WRITES: ClassVar[tuple[str, ...]] = ("stop_reason", "events")
     ACTS = True
 
@@ -29,6 +30,10 @@ class Approach(SapNavBehaviour):
         if key not in ("candidate", "accepted"):
             raise ValueError("key must be 'candidate' or 'accepted'")
         self.key = key
+
+    def required_reads(self) -> tuple[str, ...]:
+        """The approached key must have a writer."""
+        return (*self.READS, self.key)
 
     def update(self) -> Status:
         """One approach step."""

@@ -206,7 +206,8 @@ class Verify(SapNavBehaviour):
     """
 
     PORTS = ("world", "avv", "perception")
-    READS = ("observation", "goal", "candidate", "verify_with")
+    READS = ("observation", "goal", "candidate")
+    OPTIONAL_READS = ("verify_with",)
     WRITES = ("accepted", "rejection", "events")
 
     def update(self) -> Status:

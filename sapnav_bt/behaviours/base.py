@@ -14,7 +14,8 @@ in the same tick.
 from __future__ import annotations
 
 import logging
-from typing import Any, ClassVar, cast
+from collections.abc import Callable
+from typing import Any, ClassVar, TypeVar, cast
 
 import py_trees
 from py_trees.common import Status
@@ -28,18 +29,55 @@ from ..core.types import Action, Goal, Observation
 log = logging.getLogger(__name__)
 
 
+_P = TypeVar("_P", bound="type[Ported]")
+
+
+def uses(
+    *ports: str,
+    reads: tuple[str, ...] = (),
+    writes: tuple[str, ...] = (),
+    optional_reads: tuple[str, ...] = (),
+    acts: bool | None = None,
+) -> Callable[[_P], _P]:
+    """Declare a node's ports and keys in one line (class decorator)::
+
+        @uses("world", "qssr", reads=("candidate",), writes=("candidate", "events"))
+        class AvoidRoomType(Leaf): ...
+
+    The same as setting ``PORTS``, ``READS``, ``WRITES``, ``OPTIONAL_READS`` (and ``ACTS``).
+    """
+    from ..blackboard.ports import PORT_TYPES
+
+    bad = [p for p in ports if p not in PORT_TYPES]
+    if bad:
+        raise TreeError(f"unknown port(s) {', '.join(bad)}; choose from {', '.join(PORT_TYPES)}")
+
+    def apply(cls: _P) -> _P:
+        cls.PORTS = tuple(ports)
+        cls.READS = tuple(reads)
+        cls.WRITES = tuple(writes)
+        cls.OPTIONAL_READS = tuple(optional_reads)
+        if acts is not None:
+            cls.ACTS = acts
+        return cls
+
+    return apply
+
+
 class Ported:
     """Declared blackboard access and typed ports, shared by leaves and decorators.
 
     ``PORTS`` names the services the node calls; ``READS`` / ``WRITES`` the data keys;
     ``OPTIONAL_PORTS`` the services it uses only when present (``Perceive`` feeds QSSR when
-    the tree has one); ``KEYS`` the new blackboard keys the node introduces (a user leaf's
+    the tree has one); ``OPTIONAL_READS`` keys read when present (nothing has to write
+    them); ``KEYS`` the new blackboard keys the node introduces (a user leaf's
     own keys: no change to the process-wide schema is needed).
     """
 
     PORTS: ClassVar[tuple[str, ...]] = ()
     OPTIONAL_PORTS: ClassVar[tuple[str, ...]] = ()
     KEYS: ClassVar[tuple[KeySpec, ...]] = ()
+    OPTIONAL_READS: ClassVar[tuple[str, ...]] = ()
     READS: ClassVar[tuple[str, ...]] = ()
     WRITES: ClassVar[tuple[str, ...]] = ()
     ACTS: ClassVar[bool] = False
@@ -56,11 +94,16 @@ class Ported:
         self._bb = TypedClient(
             owner=type(self).__name__,
             namespace=str(namespace),
-            reads=(*self.PORTS, *self.OPTIONAL_PORTS, *self.READS),
+            reads=(*self.PORTS, *self.OPTIONAL_PORTS, *self.READS, *self.OPTIONAL_READS),
             writes=writes,
             schema=schema if isinstance(schema, Schema) else SCHEMA.extended(self.KEYS),
             aliases=bases,
         )
+
+    def required_reads(self) -> tuple[str, ...]:
+        """The keys this node needs a writer for (``READS``; a node whose reads depend on its
+        parameters overrides this)."""
+        return self.READS
 
     @property
     def bb(self) -> TypedClient:

@@ -77,7 +77,7 @@ def _register() -> None:
         ),
         KeySpec(
             "perception",
-            "PerceptionSuite",
+            "PerceptionPort",
             "the perception models (counted, cached)",
             writers=("runner",),
             types=(PerceptionPort,),
@@ -85,7 +85,7 @@ def _register() -> None:
         ),
         KeySpec(
             "world",
-            "WorldModel",
+            "WorldPort",
             "agent-side maps, planner and controller (sapnav_bt.mapping.world)",
             writers=("runner",),
             types=(WorldPort,),

@@ -27,7 +27,7 @@ from ..mapping.frontiers import Frontier
 from ..mapping.object_map import ObjectCandidate
 from ..perception.answers import Detection
 from ..perception.protocols import PerceptionPort
-from ..qssr.query import QueryVerdict
+from ..qssr.query import QueryVerdict, RoomTypeAnswer
 from ..qssr.service import SnapshotStep
 
 __all__ = [
@@ -149,6 +149,10 @@ class QSSRPort(Protocol):
         perception: PerceptionPort,
     ) -> QueryVerdict:
         """Does a candidate satisfy the goal's room / region constraint?"""
+        ...
+
+    def room_type_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> RoomTypeAnswer:
+        """``ĉ(o)`` of a footprint (its room, ``C_k`` and the chosen type)."""
         ...
 
     def investigated(self, candidate_id: int) -> bool:

@@ -36,7 +36,7 @@ from ..perception.answers import Detection
 from ..perception.protocols import PerceptionPort
 from .doors import DoorTracker
 from .field import SubRoomField
-from .query import QueryVerdict, SpatialQuery
+from .query import QueryVerdict, RoomTypeAnswer, SpatialQuery
 from .rooms import RoomMemory, Snapshot
 from .segmentation import RoomSegmenter, SegmentationUpdate
 
@@ -142,6 +142,10 @@ class QSSR:
     def detection_queries(self) -> tuple[str, ...]:
         """Extra detector queries QSSR needs every frame (doors, for S1)."""
         return ("door",) if self.variant.segmentation else ()
+
+    def room_type_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> RoomTypeAnswer:
+        """``ĉ(o)`` of a footprint: its room, that room's types ``C_k`` and the chosen type."""
+        return self.query.room_type_of(rows, cols)
 
     def investigated(self, candidate_id: int) -> bool:
         """Whether the agent already went to a candidate to learn its room."""

@@ -22,7 +22,10 @@ from ..core.errors import TreeError
 from ..core.types import Granularity
 from ..qssr.service import QSSRVariant
 
-Slots = Mapping[str, Behaviour | Sequence[Behaviour]]
+Slots = Mapping[
+    str, Behaviour | Sequence[Behaviour] | Callable[[], Behaviour | Sequence[Behaviour]]
+]
+"""Slot fillings: per slot name a node, a list of nodes, or a factory of either."""
 TreeBuilder = Callable[..., Behaviour]
 """``builder(granularity, config)`` or ``builder(granularity, config, slots=...)``."""
 

@@ -31,7 +31,7 @@ from ..core.config import SapNavConfig
 from ..core.errors import TreeError
 from ..core.types import Granularity
 from ..qssr.service import QSSRVariant
-from .builders import ServiceSpec, TreeRegistry, register_tree
+from .builders import ServiceSpec, Slots, TreeRegistry, register_tree
 from .registry import DECORATORS, LEAVES, PARALLEL_POLICIES, REQUIRED, LeafSpec
 from .spec import (
     AVVSpec,
@@ -116,6 +116,10 @@ def resolve_extends(tree_file: TreeFile, source: str, _seen: tuple[str, ...] = (
         parse_tree_file(base_data, str(base_path)), str(base_path), (*_seen, key)
     )
     given = tree_file.model_fields_set
+    services = tree_file.services if "services" in given else base.services
+    if "granularities" in given and "services" not in given:  # narrowed: drop other levels
+        keep = {g: o for g, o in services.at.items() if g in tree_file.granularities}
+        services = services.model_copy(update={"at": keep})
     merged = base.model_copy(
         update={
             "name": tree_file.name,
@@ -124,8 +128,9 @@ def resolve_extends(tree_file: TreeFile, source: str, _seen: tuple[str, ...] = (
             "granularities": (
                 tree_file.granularities if "granularities" in given else base.granularities
             ),
-            "services": tree_file.services if "services" in given else base.services,
+            "services": services,
             "subtrees": {**base.subtrees, **tree_file.subtrees},
+            "slots": {**base.slots, **tree_file.slots},
             "root": tree_file.root if tree_file.root is not None else base.root,
         }
     )
@@ -202,6 +207,16 @@ class _Checker:
             self.node(node, f"subtrees.{name}")
         self.stack = []
         self.node(self.tree_file.root_node, "root")
+        if self.tree_file.slots:
+            have = tree_slots(self.tree_file)
+            for name, node in self.tree_file.slots.items():
+                if name not in have:
+                    raise self.fail(
+                        f"slots.{name}",
+                        f"the tree has no slot {name!r}; its slots: "
+                        f"{', '.join(sorted(have)) or 'none'}",
+                    )
+                self.node(node, f"slots.{name}")
 
     def node(self, node: Node, path: str) -> None:
         kind = node.kind
@@ -318,8 +333,16 @@ class _Checker:
 
 
 def check_tree_file(tree_file: TreeFile, source: str = "<tree file>") -> None:
-    """Check leaf/decorator types, parameters, subtree names and granularities."""
+    """Check leaf/decorator types, parameters, subtree names and granularities, then build
+    the tree at each of its granularities and validate its ports and keys against its
+    services (:func:`sapnav_bt.trees.validate.validate_tree`)."""
     _Checker(tree_file, source).check()
+    from .validate import validate_tree
+
+    services = file_services(tree_file)
+    for g in tree_file.granularities:
+        root = build_from_file(tree_file, g, source=source)
+        validate_tree(root, services(g), source=source)
 
 
 # -- building -----------------------------------------------------------------------------
@@ -372,9 +395,12 @@ class _Builder:
             return
         if node.slot is not None:
             self.used_slots.add(node.slot)
-            for filled in self.slots.get(node.slot, ()):
-                self.named.setdefault(filled.name, []).append(filled)
-                yield filled
+            if node.slot in self.slots:
+                for filled in self.slots[node.slot]:
+                    self.named.setdefault(filled.name, []).append(filled)
+                    yield filled
+            elif node.slot in self.tree_file.slots:
+                yield from self.nodes(self.tree_file.slots[node.slot], f"slots.{node.slot}")
             return
         if node.sequence is not None:
             body = node.sequence
@@ -475,13 +501,15 @@ def build_from_file(
     config: SapNavConfig | None = None,
     *,
     source: str | None = None,
-    slots: Mapping[str, Behaviour | Sequence[Behaviour]] | None = None,
+    slots: Slots | None = None,
 ) -> Behaviour:
     """A fresh tree from ``tree_file`` for ``granularity``.
 
     ``slots`` fills the file's named insertion points (``{slot: before_explore}``) with
-    nodes, one or a list each; a slot left unfilled stands for no node, and naming a slot
-    the tree does not have is an error.
+    nodes: a node, a list of nodes, or a factory ``() -> node(s)`` (a fresh node for every
+    build, as an agent needs once per episode). A slot left unfilled takes the file's own
+    ``slots:`` filling, else stands for no node; naming a slot the tree does not have is an
+    error.
     """
     try:
         g = Granularity(granularity)
@@ -498,9 +526,10 @@ def build_from_file(
             path=src,
             field="granularities",
         )
-    filled: dict[str, list[Behaviour]] = {
-        k: [v] if isinstance(v, Behaviour) else list(v) for k, v in (slots or {}).items()
-    }
+    filled: dict[str, list[Behaviour]] = {}
+    for k, v in (slots or {}).items():
+        made = v() if callable(v) and not isinstance(v, Behaviour) else v
+        filled[k] = [made] if isinstance(made, Behaviour) else list(made)
     builder = _Builder(tree_file, g, config or SapNavConfig(), src, filled)
     root = builder.build(tree_file.root_node, "root")
     unknown = sorted(set(filled) - builder.used_slots)

@@ -17,7 +17,8 @@ A ``slot`` is a named insertion point: the nodes a user plugs in when building t
 whose value is ``null`` stands for no node (an ablation removes a part that way). A file may
 ``extends: <shipped tree name or path>``: it starts from that file and replaces its
 ``services``, ``description``, ``granularities``, any ``subtrees`` it names and, if given,
-``root`` — the paper's ablations are such files.
+``root`` — the paper's ablations are such files — and may fill the base's slots
+(``slots: {before_explore: {leaf: ...}}``).
 
 A leaf parameter is a plain value, ``{config: avv.min_candidate_score}`` (read from the
 ``SapNavConfig`` the tree is built with) or ``{ref: NodeName}`` (another node of the same
@@ -241,6 +242,11 @@ class TreeFile(_Strict):
     subtrees: dict[str, Node | None] = Field(
         default_factory=dict,
         description="named reusable nodes, used as {subtree: name}; null = no node",
+    )
+    slots: dict[str, Node] = Field(
+        default_factory=dict,
+        description="fillings of named slots ({slot: name} nodes, here or in the file this "
+        "one extends); nodes given when building take precedence",
     )
     root: Node | None = Field(default=None, description="required unless the file extends one")
 

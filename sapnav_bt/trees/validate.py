@@ -6,7 +6,8 @@ built tree against what its runner will provide, before the first tick:
 * every port a node needs (``PORTS``: ``world``, ``perception``, ``qssr``, ``avv``) is
   provided — the world and perception always are, QSSR and AVV when the tree's services
   (:class:`~sapnav_bt.trees.builders.ServiceSpec`) say so;
-* every key a node reads has a writer: the runner (the observation, step, instruction, goal,
+* every key a node needs (``READS``; ``OPTIONAL_READS`` are read only when present) has a
+  writer: the runner (the observation, step, instruction, goal,
   config, events and the panorama list) or some node of the tree. A key written by a later
   node is read on the next tick (``GoToAccepted`` sees ``Verify``'s acceptance that way), so
   "a writer anywhere in the tree" is the rule;
@@ -82,10 +83,10 @@ def tree_problems(
                     f"{where} needs port {port!r}, which this tree's services do not provide "
                     f"(provided: {', '.join(sorted(have))})"
                 )
-        for key in (*n.PORTS, *n.OPTIONAL_PORTS, *n.READS, *n.WRITES):
+        for key in (*n.PORTS, *n.OPTIONAL_PORTS, *n.READS, *n.OPTIONAL_READS, *n.WRITES):
             if key not in sch.keys:
                 problems.append(f"{where} declares unknown blackboard key {key!r}")
-        for key in n.READS:
+        for key in n.required_reads():
             if key not in written and key in sch.keys:
                 problems.append(
                     f"{where} reads blackboard key {key!r}, which no node of this tree writes "

@@ -10,7 +10,7 @@ import pytest
 from py_trees.common import Status
 
 from sapnav_bt.behaviours.base import SapNavBehaviour
-from sapnav_bt.behaviours.qssr_leaves import GoToCandidateRoom, SpatialQuery
+from sapnav_bt.behaviours.qssr_leaves import GoToCandidateRoom
 from sapnav_bt.core.errors import SapNavError, TreeError
 from sapnav_bt.core.types import Action
 from sapnav_bt.testing import LeafHarness
@@ -76,7 +76,8 @@ def test_every_builtin_leaf_is_registered_with_its_parameters() -> None:
     assert LEAVES.get("InitialPanorama").params["turns"].default == 12
     assert LEAVES.get("Approach").params["key"].default == "candidate"
     assert LEAVES.get("GiveUp").params["reason"].annotation is str
-    assert parameter_schema(GoToCandidateRoom)["query"].node_type is SpatialQuery
+    assert parameter_schema(GoToCandidateRoom) == {}  # no leaf references another leaf
+    assert all(p.node_type is None for c in BUILTIN_LEAVES for p in parameter_schema(c).values())
     assert LEAVES.get("Explore").params == {}
 
 

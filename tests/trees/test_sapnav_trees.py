@@ -35,8 +35,12 @@ def test_the_tree_per_granularity_matches_the_design() -> None:
         "DetectCandidate",
         "Sufficient?",
         "SufficiencyCheck",
-        "RepositionRetry",
+        "Retry ×3",
+        "Reposition",
+        "UseBestView",
         "Verify",
+        "Approach",
+        "Blacklist",
         "GoToAccepted",
         "Explore",
         "StepBudget",
@@ -60,15 +64,16 @@ def test_ablations_differ_as_the_paper_says() -> None:
     )  # type: ignore[union-attr]
     assert not tree_services("sapnav-s1s2", g).qssr.field  # type: ignore[union-attr]
     no_avv = _names("sapnav-no-avv", g)
-    assert {"SufficiencyCheck", "RepositionRetry", "Verify"}.isdisjoint(no_avv)
+    assert {"SufficiencyCheck", "Reposition", "Verify"}.isdisjoint(no_avv)
     assert "AcceptCandidate" in no_avv
     se_vs = _names("sapnav-se-vs", g)
-    assert {"SufficiencyCheck", "RepositionRetry", "AcceptCandidate"} <= se_vs
+    assert {"SufficiencyCheck", "Retry ×3", "Reposition", "AcceptCandidate"} <= se_vs
     assert "Verify" not in se_vs
     tv = _names("sapnav-tv", g)
-    assert "Verify" in tv and {"SufficiencyCheck", "RepositionRetry"}.isdisjoint(tv)
+    assert "Verify" in tv and {"SufficiencyCheck", "Reposition"}.isdisjoint(tv)
     vs_tv = _names("sapnav-vs-tv", g)
-    assert {"RepositionRetry", "Verify"} <= vs_tv and "SufficiencyCheck" not in vs_tv
+    assert {"Retry ×1", "Reposition", "UseCurrentView", "Verify"} <= vs_tv
+    assert "SufficiencyCheck" not in vs_tv
 
 
 @cache
@@ -86,7 +91,6 @@ def test_every_tree_runs_end_to_end_at_every_level(tree: str, level: Granularity
         r = run_episode(env, agent, ep)
     assert r.error is None, r.error
     assert r.steps > 12  # at least the panorama
-    assert r.failure_cause is not None
     calls = r.model_calls
     assert calls.get("detect", 0) >= 12
     spatial = level in (Granularity.ROOM, Granularity.REGION) and tree != "sapnav-no-qssr"

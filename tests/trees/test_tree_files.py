@@ -1,20 +1,22 @@
-"""Tree files: every shipped file builds node for node the tree of its Python builder, bad
-files fail with the file, the path inside it and the valid choices, and the CLI draws trees."""
+"""Tree files: the shipped files are the one source of every shipped tree (the ablations
+extend ``sapnav``), slots take user nodes, bad files fail with the file, the path inside it
+and the valid choices, and the CLI draws trees."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import py_trees
 import pytest
 from py_trees.behaviour import Behaviour
+from py_trees.common import Status
 
+from sapnav_bt.behaviours.base import SapNavBehaviour
 from sapnav_bt.cli import main
 from sapnav_bt.core.config import SapNavConfig
+from sapnav_bt.core.errors import TreeError
 from sapnav_bt.core.types import Granularity
-from sapnav_bt.trees import build_tree, tree_names, tree_services
-from sapnav_bt.trees.builders import _TREES
+from sapnav_bt.trees import TREES, TreeRegistry, build_tree, tree_names, tree_services
 from sapnav_bt.trees.files import (
     build_from_file,
     file_services,
@@ -23,74 +25,76 @@ from sapnav_bt.trees.files import (
     register_tree_file,
     shipped_tree_file,
     shipped_tree_files,
+    tree_slots,
 )
-from sapnav_bt.trees.registry import decorator_params, leaf_params
-from sapnav_bt.trees.sapnav import VARIANTS
+from sapnav_bt.trees.registry import LEAVES
 from sapnav_bt.trees.spec import SCHEMA_PATH, TreeFileError, tree_file_schema_text
-from sapnav_bt.trees.subtrees import sapnav_tree
 
 SHIPPED = {p.stem: p for p in shipped_tree_files()}
 CFG = SapNavConfig.from_dict({"avv": {"min_candidate_score": 0.45}})
+PAPER_TREES = {
+    "vlfm",
+    "sapnav",
+    "sapnav-no-qssr",
+    "sapnav-s3",
+    "sapnav-s1s2",
+    "sapnav-no-avv",
+    "sapnav-se-vs",
+    "sapnav-tv",
+    "sapnav-vs-tv",
+}
 
 
-def describe(node: Behaviour) -> dict[str, Any]:
-    """Everything the comparison checks about one node (children recursively)."""
-    d: dict[str, Any] = {"class": type(node), "name": node.name}
-    if isinstance(node, py_trees.composites.Sequence | py_trees.composites.Selector):
-        d["memory"] = node.memory
-    if isinstance(node, py_trees.composites.Parallel):
-        d["policy"] = (type(node.policy), vars(node.policy))
-    if isinstance(node, py_trees.decorators.Decorator):
-        d["params"] = decorator_params(node)
-    elif not isinstance(node, py_trees.composites.Composite):
-        d["params"] = leaf_params(node)
-    d["children"] = [describe(c) for c in node.children]
-    return d
-
-
-def _same_nodes(a: Behaviour, b: Behaviour, path: str = "") -> None:
-    da, db = describe(a), describe(b)
-    here = f"{path}/{a.name}"
-    for key in ("class", "name", "memory", "policy", "params"):
-        assert da.get(key) == db.get(key), f"{here}: {key} {da.get(key)!r} != {db.get(key)!r}"
-    assert len(a.children) == len(b.children), (
-        f"{here}: children {[c.name for c in a.children]} != {[c.name for c in b.children]}"
-    )
-    for ca, cb in zip(a.children, b.children, strict=True):
-        _same_nodes(ca, cb, here)
-
-
-def assert_same_tree(a: Behaviour, b: Behaviour) -> None:
-    """Node-by-node equality with a message naming the first differing node."""
-    _same_nodes(a, b)
-    # a node-valued parameter points into its own tree, at the node of the same position
-    for na, nb in zip(a.iterate(), b.iterate(), strict=True):
-        qa, qb = getattr(na, "query", None), getattr(nb, "query", None)
-        if isinstance(qb, Behaviour):
-            assert isinstance(qa, Behaviour) and qa in list(a.iterate()), na.name
-            assert qa.name == qb.name
-
-
-def test_every_builtin_tree_has_a_shipped_file() -> None:
-    assert set(SHIPPED) == {"vlfm", *VARIANTS}
+def test_every_shipped_tree_is_a_file_and_registered_by_it() -> None:
+    assert set(SHIPPED) == PAPER_TREES
     for name, path in SHIPPED.items():
         assert load_tree_file(path).name == name
+        assert name in tree_names()
+
+
+def test_the_ablations_extend_sapnav_and_change_only_their_part() -> None:
+    for name in PAPER_TREES - {"vlfm", "sapnav"}:
+        assert "extends: sapnav" in SHIPPED[name].read_text(encoding="utf-8"), name
+    room = {n.name for n in build_tree("sapnav", "room").iterate()} - {"sapnav[room]"}
+    no_qssr = {n.name for n in build_tree("sapnav-no-qssr", "room").iterate()}
+    assert room - no_qssr == {
+        "RoomSnapshot",
+        "SpatialQuery?",
+        "SpatialQuery",
+        "Blacklist (spatial)",
+        "GoToCandidateRoom",
+    }
+
+
+@pytest.mark.parametrize("granularity", list(Granularity))
+def test_the_card_shape_is_visible_at_every_level(granularity: Granularity) -> None:
+    """The 06-style check: the named parts of SAP-Nav's card are nodes of the tree."""
+    root = build_tree("sapnav", granularity, CFG)
+    names = [n.name for n in root.iterate()]
+    for part in ("Explore", "DetectCandidate", "SufficiencyCheck", "Verify", "Approach"):
+        assert part in names, part
+    assert "Blacklist" in names
+    retry = next(n for n in root.iterate() if n.name.startswith("Retry"))
+    assert retry.name == "Retry ×3" and retry.attempts == 3  # type: ignore[attr-defined]
+    assert [c.name for c in retry.children[0].children] == ["Reposition", "SufficiencyCheck at v*"]
+    decide = next(n for n in root.iterate() if n.name == "Decide")
+    assert [c.name for c in decide.children] == ["Accept", "Blacklist"]
+    assert [c.name for c in decide.children[0].children] == ["Verify", "Approach"]
+    spatial = granularity in (Granularity.ROOM, Granularity.REGION)
+    assert ("SpatialQuery" in names) == spatial
+
+
+def test_the_retry_count_is_a_node_parameter_read_from_the_config() -> None:
+    cfg = SapNavConfig.from_dict({"avv": {"max_repositions": 5}})
+    root = build_tree("sapnav", "scene", cfg)
+    assert any(n.name == "Retry ×5" for n in root.iterate())
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
-@pytest.mark.parametrize("granularity", list(Granularity))
-def test_shipped_file_equals_the_python_builder(name: str, granularity: Granularity) -> None:
+def test_shipped_file_services_are_the_registered_ones(name: str) -> None:
     tf = load_tree_file(SHIPPED[name])
-    assert granularity in tf.granularities
-    assert_same_tree(build_from_file(tf, granularity, CFG), build_tree(name, granularity, CFG))
-    assert file_services(tf)(granularity) == tree_services(name, granularity)
-
-
-@pytest.mark.parametrize("granularity", list(Granularity))
-def test_subtrees_api_equals_the_python_builder(granularity: Granularity) -> None:
-    for name, (qssr, avv, _) in VARIANTS.items():
-        ours = sapnav_tree(granularity, CFG, qssr, avv, name=name)
-        assert_same_tree(ours, build_tree(name, granularity, CFG))
+    for g in tf.granularities:
+        assert file_services(tf)(g) == tree_services(name, g)
 
 
 def test_the_config_reference_is_read_at_build_time() -> None:
@@ -99,16 +103,64 @@ def test_the_config_reference_is_read_at_build_time() -> None:
     assert detect.min_score == pytest.approx(0.45)  # type: ignore[attr-defined]
 
 
-def test_a_registered_file_is_usable_by_name() -> None:
-    name = register_tree_file(shipped_tree_file("sapnav-tv"), name="sapnav-tv-from-file")
-    try:
-        assert name in tree_names()
-        assert_same_tree(build_tree(name, "region"), build_tree("sapnav-tv", "region"))
-        assert tree_services(name, "scene") == tree_services("sapnav-tv", "scene")
-        with pytest.raises(Exception, match="already registered"):
-            register_tree_file(shipped_tree_file("sapnav-tv"))
-    finally:
-        _TREES.pop(name, None)
+class _Mark(SapNavBehaviour):
+    """A user leaf for slot tests: always FAILURE (Act falls through to Explore)."""
+
+    def update(self) -> Status:
+        return Status.FAILURE
+
+
+def test_a_slot_takes_user_nodes_without_copying_the_tree() -> None:
+    assert tree_slots(load_tree_file(SHIPPED["sapnav"])) == {"before_explore"}
+    root = build_tree("sapnav", "room", slots={"before_explore": _Mark(name="Mine")})
+    act = next(n for n in root.iterate() if n.name == "Act")
+    names = [c.name for c in act.children]
+    assert names.index("Mine") == names.index("Explore") - 1
+    with pytest.raises(TreeError, match="no slot 'nowhere'.*before_explore"):
+        build_tree("sapnav", "room", slots={"nowhere": _Mark()})
+
+
+def test_a_registered_file_is_usable_by_name_and_registries_are_objects(tmp_path: Path) -> None:
+    mine = TreeRegistry()
+    name = register_tree_file(shipped_tree_file("sapnav-tv"), name="tv-copy", registry=mine)
+    assert name in mine and name not in TREES
+    assert tree_services(name, "scene", registry=mine) == tree_services("sapnav-tv", "scene")
+    with pytest.raises(TreeError, match="already registered"):
+        register_tree_file(shipped_tree_file("sapnav-tv"), registry=mine, name="tv-copy")
+    mine.unregister(name)
+    assert name not in mine
+
+
+def test_a_user_file_may_extend_a_shipped_tree(tmp_path: Path) -> None:
+    path = tmp_path / "mine.yaml"
+    path.write_text(
+        "name: mine\nextends: sapnav\nsubtrees:\n  verify: {leaf: {type: AcceptCandidate}}\n",
+        encoding="utf-8",
+    )
+    tf = load_tree_file(path)
+    names = {n.name for n in build_from_file(tf, "region").iterate()}
+    assert "AcceptCandidate" in names and "Verify" not in names and "mine[region]" in names
+    path.write_text("name: m\nextends: nothing-like-it\n", encoding="utf-8")
+    with pytest.raises(TreeFileError, match="extends.*nothing-like-it.*sapnav"):
+        load_tree_file(path)
+
+
+# -- build-time validation ----------------------------------------------------------------
+def test_a_file_whose_services_do_not_provide_a_port_fails_when_built(tmp_path: Path) -> None:
+    path = tmp_path / "no-avv.yaml"
+    path.write_text("name: no-avv-port\nextends: sapnav\nservices: {avv: null}\n")
+    with pytest.raises(TreeError, match=r"no-avv.yaml.*Verify.*needs port 'avv'"):
+        load_tree_file(path)
+
+
+def test_a_key_nobody_writes_fails_when_built(tmp_path: Path) -> None:
+    text = (
+        "name: lonely\nservices: {avv: {}}\nroot:\n  selector:\n    name: A\n"
+        "    memory: false\n    children:\n      - leaf: {type: Verify}\n"
+        "      - leaf: {type: GiveUp}\n"
+    )
+    with pytest.raises(TreeError, match=r"lonely.yaml.*Verify 'A/Verify' reads.*'candidate'"):
+        loads_tree_file(text, "lonely.yaml")
 
 
 # -- bad files ----------------------------------------------------------------------------
@@ -208,16 +260,40 @@ def test_yaml_syntax_error(tmp_path: Path) -> None:
     assert "YAML syntax error" in msg and "line" in msg
 
 
+class _Watcher(SapNavBehaviour):
+    """A user leaf with a node-valued parameter (a ``{ref: ...}`` in a file)."""
+
+    def __init__(self, name: str | None = None, other: Behaviour | None = None) -> None:
+        super().__init__(name)
+        self.other = other
+
+    def update(self) -> Status:
+        return Status.FAILURE
+
+
 def test_subtree_cycle_and_forward_ref() -> None:
     with pytest.raises(TreeFileError, match="cycle"):
         loads_tree_file("name: c\nsubtrees:\n  a: {subtree: a}\nroot: {subtree: a}\n")
-    text = (
-        "name: r\nroot:\n  selector:\n    name: A\n    memory: false\n    children:\n"
-        "      - leaf: {type: GoToCandidateRoom, params: {query: {ref: SpatialQuery}}}\n"
-        "      - leaf: {type: SpatialQuery}\n"
-    )
-    with pytest.raises(TreeFileError, match=r"children\[0\].leaf.params.query.*earlier"):
-        build_from_file(loads_tree_file(text, "r.yaml"), "room")
+    LEAVES.register(_Watcher, "Watcher")
+    try:
+        text = (
+            "name: r\nroot:\n  selector:\n    name: A\n    memory: false\n    children:\n"
+            "      - leaf: {type: Watcher, params: {other: {ref: GiveUp}}}\n"
+            "      - leaf: {type: GiveUp}\n"
+        )
+        with pytest.raises(TreeFileError, match=r"children\[0\].leaf.params.other.*earlier"):
+            build_from_file(loads_tree_file(text, "r.yaml"), "room")
+        ok = text.replace(
+            "      - leaf: {type: Watcher, params: {other: {ref: GiveUp}}}\n"
+            "      - leaf: {type: GiveUp}\n",
+            "      - leaf: {type: GiveUp}\n"
+            "      - leaf: {type: Watcher, params: {other: {ref: GiveUp}}}\n",
+        )
+        root = build_from_file(loads_tree_file(ok, "r.yaml"), "room")
+        watcher = root.children[1]
+        assert watcher.other is root.children[0]  # type: ignore[attr-defined]
+    finally:
+        LEAVES.unregister("Watcher")
 
 
 # -- schema and CLI -----------------------------------------------------------------------

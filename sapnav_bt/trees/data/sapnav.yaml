@@ -68,6 +68,7 @@ subtrees:
       children:
         - leaf: {type: DetectCandidate, params: {min_score: {config: avv.min_candidate_score}}}
         - when: {granularity: [room, region], node: {subtree: spatial_query}}
+        - slot: candidate_checks  # your checks of the candidate (SUCCESS = keep it)
         - subtree: sufficient
         - subtree: decide
   find_object:                 # priorities re-evaluated every tick
