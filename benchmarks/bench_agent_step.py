@@ -8,7 +8,7 @@ per step (median / p90 / mean, milliseconds):
 * ``env.step``: the simulator's dynamics + render;
 * ``agent (all)``: the tree tick including the simulated perception;
 * ``agent − perception``: the tick minus the time spent inside perception calls (every map,
-  QSSR, AVV and the tree itself) — the number DESIGN.md's targets refer to.
+  QSSR, AVV and the tree itself) — the number the speed targets in docs/benchmarks.md refer to.
 """
 
 from __future__ import annotations

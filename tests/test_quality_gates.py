@@ -138,3 +138,54 @@ def test_no_unsafe_loaders() -> None:
             if bad.search(line) or (unsafe_torch and not line.lstrip().startswith("``")):
                 offenders.append(f"{path.relative_to(ROOT)}:{i}: {line.strip()}")
     assert not offenders, "unsafe loaders: " + ", ".join(offenders)
+
+
+def _private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
+def _own_private_names(tree: ast.Module) -> set[str]:
+    """Private names a module defines: ``self._x = ...``, class fields, functions, globals."""
+    own: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and isinstance(node.ctx, ast.Store):
+            own.add(node.attr)
+        elif isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            own.add(node.name)
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            own.add(node.target.id)
+        elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+            own.add(node.id)
+    return {n for n in own if _private(n)}
+
+
+def private_reach_ins(source: str, where: str) -> list[str]:
+    """``obj._name`` and ``from m import _name`` where ``_name`` belongs to another module."""
+    tree = ast.parse(source)
+    own = _own_private_names(tree)
+    out: list[str] = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and _private(node.attr) and node.attr not in own:
+            out.append(f"{where}:{node.lineno}: {ast.unparse(node)}")
+        elif isinstance(node, ast.ImportFrom):
+            out += [
+                f"{where}:{node.lineno}: from {node.module} import {a.name}"
+                for a in node.names
+                if _private(a.name)
+            ]
+    return out
+
+
+def test_no_module_reaches_into_another_modules_private_names() -> None:
+    found: list[str] = []
+    for path in sorted(PKG.rglob("*.py")):
+        found += private_reach_ins(path.read_text(encoding="utf-8"), str(path.relative_to(ROOT)))
+    assert not found, "private names used outside their module:\n" + "\n".join(found)
+
+
+def test_the_private_name_guard_catches_reach_ins() -> None:
+    assert private_reach_ins("def f(w):\n    return w._goal_memo\n", "x.py") == [
+        "x.py:2: w._goal_memo"
+    ]
+    assert private_reach_ins("from a.b import _hidden\n", "x.py")
+    assert not private_reach_ins("class A:\n    def f(self, o):\n        o._n = 1\n", "x.py")

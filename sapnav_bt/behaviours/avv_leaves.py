@@ -291,7 +291,7 @@ class Blacklist(SapNavBehaviour):
 
 
 class GoToAccepted(Approach):
-    """Approach the accepted target's viewpoint and STOP (DESIGN.md's GoToAccepted)."""
+    """Approach the accepted target's viewpoint and STOP (the tree's top-priority approach)."""
 
     WRITES = ("stop_reason", "events", "accepted")
 

@@ -44,7 +44,7 @@ class CameraConfig(_Section):
 
 
 class AgentConfig(_Section):
-    """Embodiment and task limits (DESIGN.md section 1)."""
+    """Embodiment and task limits (Habitat ObjectNav defaults; docs/configuration.md)."""
 
     radius: float = Field(0.18, gt=0.0, lt=1.0)
     height: float = Field(0.88, gt=0.0)

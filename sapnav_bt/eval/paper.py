@@ -1,6 +1,6 @@
 """The paper's result tables beside ours (``sapnav bench --paper-tables``).
 
-Hard-coded from the SAP-Nav paper source (``seeds/000_a1adc429e9ab1d48.txt``):
+Hard-coded from the SAP-Nav paper (its Tables 1–4):
 
 * Table 1 — LangMap, concise descriptions: VLFM† (BLIP-2) and SAP-Nav with
   Qwen3-VL-235B-A22B-thinking, SR / SPL on single-goal (all levels) and per level;

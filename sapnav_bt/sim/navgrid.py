@@ -1,7 +1,7 @@
 """Ground-truth navigability and geodesic distances of a rasterised house (simulator side).
 
 Agents never see this module: it is what the dynamics use for collisions and what the
-metrics use for "geodesic distance to the nearest view point" (DESIGN.md section 5).
+metrics use for "geodesic distance to the nearest view point" (docs/simulator.md).
 
 * ``free``: floor inside a room with no column taller than ``obstacle_min_height``.
 * ``clearance``: metres from a free cell's centre to the nearest non-free cell's edge

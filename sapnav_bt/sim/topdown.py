@@ -33,7 +33,7 @@ _AGENT = (220, 30, 30)
 _TRAJ = (30, 90, 220)
 _VIEW = (20, 160, 60)
 _HIGHLIGHT = (255, 0, 200)
-_TITLE_PX = 34
+TITLE_PX = 34
 
 
 def _text(
@@ -62,8 +62,8 @@ def draw_topdown(
     k = float(scale_px_per_m)
     w = max(1, round((x1 - x0) * k))
     h = max(1, round((y1 - y0) * k))
-    img = np.full((h + _TITLE_PX, w, 3), 245, dtype=np.uint8)
-    body = img[_TITLE_PX:]
+    img = np.full((h + TITLE_PX, w, 3), 245, dtype=np.uint8)
+    body = img[TITLE_PX:]
     highlight = highlight_ids or set()
 
     def px(x: float, y: float) -> tuple[int, int]:

@@ -4,13 +4,19 @@ Each fake satisfies one port of :mod:`sapnav_bt.blackboard.ports` (mypy proves i
 :func:`_conforms`), answers from a script given at construction, and records what it was
 asked, in order, so a test can assert on the calls a leaf made::
 
-    from sapnav_bt.testing import FakeAVV, FakePerception, FakeWorld, LeafHarness, make_candidate
+    from py_trees.common import Status
+
+    from sapnav_bt.behaviours.avv_leaves import SufficiencyCheck
+    from sapnav_bt.testing import (
+        FakeAVV, FakePerception, FakeWorld, LeafHarness, make_candidate, wall_observation,
+    )
 
     world = FakeWorld(make_candidate(1, "lamp"))
     avv = FakeAVV(tau=7, scores=[8])
     with LeafHarness(SufficiencyCheck(), world=world, avv=avv, perception=FakePerception(),
                      candidate=1, observation=wall_observation(2.0)) as h:
         assert h.tick() == Status.SUCCESS and h.get("verify_with").score == 8
+        assert avv.calls == ["evaluate"]
 
 Answers are the real answer and data types (:class:`~sapnav_bt.mapping.object_map.
 ObjectCandidate`, :class:`~sapnav_bt.avv.service.SufficiencyResult`, :class:`~sapnav_bt.qssr.

@@ -14,7 +14,7 @@ import numpy.typing as npt
 
 from ..core.types import Episode
 from ..sim.env import SimEnv
-from ..sim.topdown import _TITLE_PX, draw_topdown
+from ..sim.topdown import TITLE_PX, draw_topdown
 from ..trees.agent import NavAgent
 
 U8 = npt.NDArray[np.uint8]
@@ -38,14 +38,14 @@ def draw_episode(
     k = scale_px_per_m
 
     def px(x: float, y: float) -> tuple[int, int]:
-        return (round((x - x0) * k), round((y1 - y) * k) + _TITLE_PX)
+        return (round((x - x0) * k), round((y1 - y) * k) + TITLE_PX)
 
     world = agent.world if agent is not None else None
     if world is not None:
         spec = world.maps.spec
         explored = world.maps["explored"]
         obstacle = world.maps["obstacle"]
-        h, w = img.shape[0] - _TITLE_PX, img.shape[1]
+        h, w = img.shape[0] - TITLE_PX, img.shape[1]
         vv, uu = np.mgrid[0:h, 0:w]
         wx = x0 + (uu + 0.5) / k
         wy = y1 - (vv + 0.5) / k
@@ -55,13 +55,13 @@ def draw_episode(
         cc = np.clip(cc, 0, spec.cols - 1)
         seen = inside & explored[rr, cc]
         hit = inside & obstacle[rr, cc]
-        body = img[_TITLE_PX:].astype(np.float32)
+        body = img[TITLE_PX:].astype(np.float32)
         tint = np.zeros_like(body)
         tint[seen] = (120, 200, 255)
         tint[hit] = (90, 40, 40)
         mask = (seen | hit)[:, :, None]
         body = np.where(mask, 0.65 * body + 0.35 * tint, body)
-        img[_TITLE_PX:] = body.astype(np.uint8)
+        img[TITLE_PX:] = body.astype(np.uint8)
         current = agent.blackboard_value("accepted") if agent is not None else None
         if current is None and agent is not None:
             current = agent.blackboard_value("candidate")

@@ -18,14 +18,13 @@ from typing import Any
 
 import pytest
 
-from sapnav_bt.core.errors import ModelServerError
+from sapnav_bt.core.errors import ConfigError, ModelServerError
 from sapnav_bt.perception.openai import ChatClient, OpenAIConfig
 from sapnav_bt.perception.openai.breaker import (
+    BreakerPool,
     BreakerState,
     CircuitBreaker,
     CircuitOpenError,
-    breaker_for,
-    reset_breakers,
 )
 
 
@@ -53,16 +52,16 @@ def server(monkeypatch: pytest.MonkeyPatch) -> Iterator[Any]:
     for var in ("http_proxy", "HTTP_PROXY", "https_proxy", "HTTPS_PROXY", "all_proxy", "ALL_PROXY"):
         monkeypatch.delenv(var, raising=False)
     monkeypatch.delenv("OPENAI_API_KEY", raising=False)
-    reset_breakers()
     srv = fake.FakeOpenAIServer().start()
     try:
         yield srv
     finally:
         srv.stop()
-        reset_breakers()
 
 
-def _client(server: Any, breaker: CircuitBreaker | None = None) -> ChatClient:
+def _client(
+    server: Any, breaker: CircuitBreaker | None = None, pool: BreakerPool | None = None
+) -> ChatClient:
     cfg = OpenAIConfig(
         base_url=server.base_url,
         model=server.model,
@@ -72,7 +71,7 @@ def _client(server: Any, breaker: CircuitBreaker | None = None) -> ChatClient:
         backoff_max_s=0.0,
         max_schema_retries=0,
     )
-    return ChatClient(cfg, breaker=breaker, sleep=lambda s: None)
+    return ChatClient(cfg, breaker=breaker, breakers=pool, sleep=lambda s: None)
 
 
 def _ask(client: ChatClient) -> dict[str, Any]:
@@ -177,11 +176,15 @@ def test_answer_faults_and_refusals_do_not_open(server: Any) -> None:
     assert not server.problems
 
 
-def test_registry_shares_one_breaker_per_url(server: Any) -> None:
-    a = _client(server)
-    b = _client(server)
-    assert a.breaker is b.breaker is breaker_for(a.config.chat_url)
-    assert breaker_for("http://other/v1/chat/completions") is not a.breaker
+def test_a_pool_shares_one_breaker_per_url(server: Any) -> None:
+    pool = BreakerPool()
+    a = _client(server, pool=pool)
+    b = _client(server, pool=pool)
+    assert a.breaker is b.breaker is pool.get(a.config.chat_url)
+    assert pool.get("http://other/v1/chat/completions") is not a.breaker
+    assert _client(server).breaker is not a.breaker  # no pool: a breaker of its own
+    with pytest.raises(ConfigError, match="already exists with failure_threshold=5"):
+        pool.get(a.config.chat_url, failure_threshold=2)
     # five failures through two different clients open the shared breaker
     server.push(*_fail_500(10))
     for i in range(5):

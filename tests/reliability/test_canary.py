@@ -28,7 +28,6 @@ from sapnav_bt.eval.report import summarize, write_summary
 from sapnav_bt.eval.runner import run_episode
 from sapnav_bt.eval.suites import get_suite, suite_episodes
 from sapnav_bt.perception.openai import OpenAIConfig, OpenAIVLM
-from sapnav_bt.perception.openai.breaker import reset_breakers
 from sapnav_bt.perception.sim.factory import make_sim_suite
 from sapnav_bt.perception.suite import PerceptionSuite
 from sapnav_bt.sim.env import SimEnv
@@ -61,7 +60,6 @@ class _EchoAuth500(BaseHTTPRequestHandler):
 def hostile(monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
     for var in ("http_proxy", "HTTP_PROXY", "https_proxy", "HTTPS_PROXY", "all_proxy", "ALL_PROXY"):
         monkeypatch.delenv(var, raising=False)
-    reset_breakers()
     httpd = ThreadingHTTPServer(("127.0.0.1", 0), _EchoAuth500)
     httpd.daemon_threads = True
     t = threading.Thread(target=httpd.serve_forever, kwargs={"poll_interval": 0.01}, daemon=True)
@@ -71,7 +69,6 @@ def hostile(monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
     finally:
         httpd.shutdown()
         httpd.server_close()
-        reset_breakers()
 
 
 def _chain(exc: BaseException | None) -> str:

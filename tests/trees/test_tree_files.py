@@ -116,7 +116,7 @@ def test_a_slot_takes_user_nodes_without_copying_the_tree() -> None:
     act = next(n for n in root.iterate() if n.name == "Act")
     names = [c.name for c in act.children]
     assert names.index("Mine") == names.index("Explore") - 1
-    with pytest.raises(TreeError, match="no slot 'nowhere'.*before_explore"):
+    with pytest.raises(TreeError, match=r"no slot 'nowhere'.*before_explore"):
         build_tree("sapnav", "room", slots={"nowhere": _Mark()})
 
 
@@ -141,7 +141,7 @@ def test_a_user_file_may_extend_a_shipped_tree(tmp_path: Path) -> None:
     names = {n.name for n in build_from_file(tf, "region").iterate()}
     assert "AcceptCandidate" in names and "Verify" not in names and "mine[region]" in names
     path.write_text("name: m\nextends: nothing-like-it\n", encoding="utf-8")
-    with pytest.raises(TreeFileError, match="extends.*nothing-like-it.*sapnav"):
+    with pytest.raises(TreeFileError, match=r"extends.*nothing-like-it.*sapnav"):
         load_tree_file(path)
 
 

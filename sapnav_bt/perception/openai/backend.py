@@ -34,6 +34,7 @@ from ..answers import (
     Sufficiency,
     Verification,
 )
+from .breaker import BreakerPool
 from .client import AnswerRejectedError, ChatClient, OpenAIConfig, Usage
 from .images import crop_candidate, encode_image, highlight_candidate, stitch_views
 
@@ -154,15 +155,21 @@ class OpenAIVLM:
     """The VLM queries of SAP-Nav (room, region, sufficiency, verification) and the LLM parser.
 
     ``vocabulary`` constrains room types and canonicalises parsed names (the package
-    vocabulary by default). Token usage of every HTTP reply goes to the stats bound with
+    vocabulary by default). ``breakers`` shares circuit breakers with other clients of the
+    same endpoint (by default the backend's client has its own). Token usage of every HTTP reply goes to the stats bound with
     :meth:`bind_stats` under the suite's query names.
     """
 
-    def __init__(self, config: OpenAIConfig, vocabulary: Vocabulary | None = None) -> None:
+    def __init__(
+        self,
+        config: OpenAIConfig,
+        vocabulary: Vocabulary | None = None,
+        breakers: BreakerPool | None = None,
+    ) -> None:
         self.config = config
         self.vocabulary = vocabulary if vocabulary is not None else load_vocabulary()
         self._stats: CallStats | None = None
-        self.client = ChatClient(config, on_usage=self._record_usage)
+        self.client = ChatClient(config, on_usage=self._record_usage, breakers=breakers)
 
     def __repr__(self) -> str:
         return f"OpenAIVLM(url={self.config.chat_url!r}, model={self.config.model!r})"

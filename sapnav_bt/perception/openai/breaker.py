@@ -16,10 +16,11 @@ thousands of episodes crawls and hammers a dead server.  The breaker stops that:
 Only *transport* faults count (server down, timeouts, 429/5xx after retries): an off-schema
 answer or a 4xx refusal means the server is up.
 
-Sharing: :func:`breaker_for` keeps one breaker per endpoint URL in a module-level registry,
-so every client of one endpoint in a process (several VLM backends, successive episodes)
-shares its state.  Each worker process of a benchmark has its own registry.  Messages carry
-only the URL and counts, never a key or a server's reply text.
+Sharing: a client has its own breaker unless it is given a :class:`BreakerPool`; clients
+given the same pool share one breaker per endpoint URL (several VLM backends of one server,
+successive episodes of a worker). A pool is an object passed in, never process-global, and
+it refuses a second, different setting for one endpoint. Messages carry only the URL and
+counts, never a key or a server's reply text.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ import time
 from collections.abc import Callable
 from enum import StrEnum
 
-from ...core.errors import ModelServerError
+from ...core.errors import ConfigError, ModelServerError
 
 log = logging.getLogger(__name__)
 
@@ -166,30 +167,47 @@ class CircuitBreaker:
             self._trial_in_flight = False
 
 
-_REGISTRY: dict[str, CircuitBreaker] = {}
-_REGISTRY_LOCK = threading.Lock()
+class BreakerPool:
+    """Circuit breakers by endpoint URL, for clients that should share them.
 
-
-def breaker_for(
-    url: str,
-    *,
-    failure_threshold: int = DEFAULT_FAILURE_THRESHOLD,
-    cooldown_s: float = DEFAULT_COOLDOWN_S,
-) -> CircuitBreaker:
-    """The process-wide breaker of ``url``, created with these settings on first use.
-
-    Later calls return the same object; their settings are ignored (the first client to an
-    endpoint decides them).
+    Clients that talk to one server (several backends of one VLM endpoint, say) share its
+    breaker when they are given the same pool; a client given no pool has a breaker of its
+    own. A pool is an ordinary object — nothing is process-global — and asking it for a URL
+    it already holds with other settings is an error rather than a silent first-caller-wins.
     """
-    with _REGISTRY_LOCK:
-        b = _REGISTRY.get(url)
-        if b is None:
-            b = CircuitBreaker(url, failure_threshold=failure_threshold, cooldown_s=cooldown_s)
-            _REGISTRY[url] = b
-        return b
 
+    def __init__(self) -> None:
+        self._breakers: dict[str, CircuitBreaker] = {}
+        self._lock = threading.Lock()
 
-def reset_breakers() -> None:
-    """Forget every registered breaker (tests)."""
-    with _REGISTRY_LOCK:
-        _REGISTRY.clear()
+    def get(
+        self,
+        url: str,
+        *,
+        failure_threshold: int = DEFAULT_FAILURE_THRESHOLD,
+        cooldown_s: float = DEFAULT_COOLDOWN_S,
+    ) -> CircuitBreaker:
+        """The pool's breaker of ``url`` (created on first use with these settings)."""
+        with self._lock:
+            b = self._breakers.get(url)
+            if b is None:
+                b = CircuitBreaker(
+                    url, failure_threshold=failure_threshold, cooldown_s=cooldown_s
+                )
+                self._breakers[url] = b
+            elif (b.failure_threshold, b.cooldown_s) != (failure_threshold, cooldown_s):
+                raise ConfigError(
+                    f"the breaker of {url} already exists with failure_threshold="
+                    f"{b.failure_threshold}, cooldown_s={b.cooldown_s}; asked for "
+                    f"{failure_threshold}, {cooldown_s} (use one setting per endpoint)"
+                )
+            return b
+
+    def __len__(self) -> int:
+        return len(self._breakers)
+
+    def reset(self) -> None:
+        """Close every breaker of the pool."""
+        with self._lock:
+            for b in self._breakers.values():
+                b.reset()

@@ -38,7 +38,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from ...core.errors import ModelServerError, format_pydantic_error
-from .breaker import CircuitBreaker, breaker_for
+from .breaker import BreakerPool, CircuitBreaker
 
 log = logging.getLogger(__name__)
 
@@ -184,10 +184,17 @@ class ChatClient:
         rng: random.Random | None = None,
         sleep: Callable[[float], None] = time.sleep,
         breaker: CircuitBreaker | None = None,
+        breakers: BreakerPool | None = None,
     ) -> None:
         self.config = config
-        # One breaker per endpoint, shared by every client in the process (breaker.py).
-        self.breaker = breaker if breaker is not None else breaker_for(config.chat_url)
+        # The client's own breaker, or the endpoint's breaker of a pool shared with other
+        # clients (breaker.py); nothing process-global.
+        if breaker is not None:
+            self.breaker = breaker
+        elif breakers is not None:
+            self.breaker = breakers.get(config.chat_url)
+        else:
+            self.breaker = CircuitBreaker(config.chat_url)
         self.on_usage = on_usage
         self._rng = rng if rng is not None else random.Random()
         self._sleep = sleep

@@ -273,21 +273,34 @@ class WorldIndex:
         return np.asarray(per.max(axis=0), dtype=np.float64)
 
 
-_WORLDS: OrderedDict[int, WorldIndex] = OrderedDict()
+class WorldIndexCache:
+    """The ``WorldIndex`` of the last few rasters (an LRU owned by an :class:`EvidenceCache`).
 
+    Entries hold their raster, and a hit is checked by identity, so a raster that was freed
+    and whose ``id`` was reused never returns another raster's index.
+    """
 
-def world_index(raster: WorldRaster) -> WorldIndex:
-    """The (cached) ``WorldIndex`` of a raster."""
-    key = id(raster)
-    w = _WORLDS.get(key)
-    if w is not None and w.raster is raster:
-        _WORLDS.move_to_end(key)
+    def __init__(self, size: int = 8) -> None:
+        self.size = size
+        self._entries: OrderedDict[int, WorldIndex] = OrderedDict()
+
+    def get(self, raster: WorldRaster) -> WorldIndex:
+        """The index of ``raster``, built on first use."""
+        key = id(raster)
+        w = self._entries.get(key)
+        if w is not None and w.raster is raster:
+            self._entries.move_to_end(key)
+            return w
+        w = WorldIndex.build(raster)
+        self._entries[key] = w
+        while len(self._entries) > self.size:
+            self._entries.popitem(last=False)
         return w
-    w = WorldIndex.build(raster)
-    _WORLDS[key] = w
-    while len(_WORLDS) > 8:
-        _WORLDS.popitem(last=False)
-    return w
+
+
+def world_index(raster: WorldRaster, cache: WorldIndexCache | None = None) -> WorldIndex:
+    """The ``WorldIndex`` of a raster (from ``cache`` when given, else built now)."""
+    return cache.get(raster) if cache is not None else WorldIndex.build(raster)
 
 
 # -- per-view evidence ----------------------------------------------------------------------
@@ -363,12 +376,15 @@ class ViewEvidence:
 
 
 def compute_evidence(
-    observation: Observation, params: EvidenceParams | None = None
+    observation: Observation,
+    params: EvidenceParams | None = None,
+    worlds: WorldIndexCache | None = None,
 ) -> ViewEvidence:
-    """The statistics of one view (uncached; use :class:`EvidenceCache`)."""
+    """The statistics of one view (uncached; use :class:`EvidenceCache`). ``worlds`` caches
+    the per-raster index across views (built anew for this view without it)."""
     params = params or EvidenceParams()
     priv = require_privileged(observation)
-    world = world_index(priv.raster)
+    world = world_index(priv.raster, worlds)
     inst = np.asarray(priv.instance)
     depth = observation.depth
     H, W = inst.shape
@@ -457,6 +473,7 @@ class EvidenceCache:
         self.params = params or EvidenceParams()
         self.size = size
         self._entries: OrderedDict[tuple[int, float, float, float], ViewEvidence] = OrderedDict()
+        self.worlds = WorldIndexCache()
         self.hits = 0
         self.misses = 0
 
@@ -471,7 +488,7 @@ class EvidenceCache:
             self._entries.move_to_end(key)
             return ev
         self.misses += 1
-        ev = compute_evidence(observation, self.params)
+        ev = compute_evidence(observation, self.params, self.worlds)
         self._entries[key] = ev
         while len(self._entries) > self.size:
             self._entries.popitem(last=False)

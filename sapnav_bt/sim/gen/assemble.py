@@ -16,10 +16,10 @@ from ...core.errors import SapNavError
 from ..house import RGB, Area, Door, House, HouseObject, Room, Wall
 from .catalogue import FurnitureTable, load_furniture_table
 from .config import GeneratorConfig
-from .furnish import _Furnisher
-from .geometry import _DM, _frect, _m
-from .layout import _boundaries, _door_edges, _layout, _RoomPlan
-from .occupancy import _RoomCtx
+from .furnish import Furnisher
+from .geometry import DM, dm_to_m, frect
+from .layout import RoomPlan, boundaries, door_edges, layout
+from .occupancy import RoomCtx
 
 # the façade's logger name, so log configuration keyed on it keeps working
 log = logging.getLogger("sapnav_bt.sim.generator")
@@ -49,7 +49,7 @@ def _build(
     rng: np.random.Generator,
     cfg: GeneratorConfig,
     table: FurnitureTable,
-    plans: list[_RoomPlan],
+    plans: list[RoomPlan],
     seed: int,
     strict: bool,
 ) -> House | None:
@@ -58,8 +58,8 @@ def _build(
     ``None`` if no door tree exists or (when ``strict``) a room misses a required item.
     """
     rects = [p.rect for p in plans]
-    segs = _boundaries(rects)
-    door_segs = _door_edges(rng, plans, segs, cfg)
+    segs = boundaries(rects)
+    door_segs = door_edges(rng, plans, segs, cfg)
     if door_segs is None:
         return None
     counts: dict[str, int] = {}
@@ -70,10 +70,10 @@ def _build(
     walls = [
         Wall(
             id=f"wall_{i}",
-            x0=_m(s.s0) if s.axis == "x" else _m(s.c),
-            y0=_m(s.c) if s.axis == "x" else _m(s.s0),
-            x1=_m(s.s1) if s.axis == "x" else _m(s.c),
-            y1=_m(s.c) if s.axis == "x" else _m(s.s1),
+            x0=dm_to_m(s.s0) if s.axis == "x" else dm_to_m(s.c),
+            y0=dm_to_m(s.c) if s.axis == "x" else dm_to_m(s.s0),
+            x1=dm_to_m(s.s1) if s.axis == "x" else dm_to_m(s.c),
+            y1=dm_to_m(s.c) if s.axis == "x" else dm_to_m(s.s1),
             thickness=cfg.wall_thickness,
         )
         for i, s in enumerate(segs)
@@ -83,13 +83,13 @@ def _build(
     margin = cfg.door_wall_margin + cfg.wall_thickness / 2.0
     for i, s in enumerate(door_segs):
         assert s.a is not None and s.b is not None
-        length = (s.s1 - s.s0) * _DM
+        length = (s.s1 - s.s0) * DM
         w_hi = min(cfg.door_width[1], length - 2.0 * margin - 0.02)
         width = round(float(rng.uniform(cfg.door_width[0], max(w_hi, cfg.door_width[0]))), 2)
-        lo = _m(s.s0) + margin + width / 2.0 + 0.01
-        hi = _m(s.s1) - margin - width / 2.0 - 0.01
+        lo = dm_to_m(s.s0) + margin + width / 2.0 + 0.01
+        hi = dm_to_m(s.s1) - margin - width / 2.0 - 0.01
         centre = round(float(rng.uniform(lo, max(lo, hi))), 2)
-        x, y = (centre, _m(s.c)) if s.axis == "x" else (_m(s.c), centre)
+        x, y = (centre, dm_to_m(s.c)) if s.axis == "x" else (dm_to_m(s.c), centre)
         doors.append(
             Door(
                 id=f"door_{i}",
@@ -118,22 +118,22 @@ def _build(
         rooms.append(
             Room(
                 id=p.id,
-                areas=[Area(type=t, rects=[_frect(r)]) for t, r in p.areas],
+                areas=[Area(type=t, rects=[frect(r)]) for t, r in p.areas],
                 floor_colour=fc,
                 wall_colour=wc,
             )
         )
     used_attrs: dict[str, set[tuple[str, str, str, str]]] = {}
-    furnisher = _Furnisher(rng, table, cfg, used_attrs)
+    furnisher = Furnisher(rng, table, cfg, used_attrs)
     objects: list[HouseObject] = []
     cat_counts: dict[str, int] = {}
     for p in plans:
         room_doors = [d for d in doors if p.id in d.rooms]
-        best: _RoomCtx | None = None
+        best: RoomCtx | None = None
         best_failed = 10**9
         for attempt in range(cfg.furnish_attempts):
             furnisher.compact = attempt >= cfg.furnish_attempts // 2
-            ctx = _RoomCtx(_frect(p.rect), [(t, _frect(r)) for t, r in p.areas], room_doors, cfg)
+            ctx = RoomCtx(frect(p.rect), [(t, frect(r)) for t, r in p.areas], room_doors, cfg)
             failed = furnisher.furnish(ctx)
             if failed < best_failed:
                 best, best_failed = ctx, failed
@@ -146,7 +146,7 @@ def _build(
                 return None
         placed = best.floor + best.stacked + best.mounted
         for o in placed:
-            furnisher._attributes(o)
+            furnisher.attributes(o)
         for o in placed:
             key = o.category.replace(" ", "_")
             o.id = f"{key}_{cat_counts.get(key, 0)}"
@@ -194,7 +194,7 @@ def generate_house(seed: int, config: GeneratorConfig | None = None) -> House:
     table = load_furniture_table(cfg.furniture_file)
     rng = np.random.default_rng(seed)
     for attempt in range(cfg.max_layout_attempts):
-        plans = _layout(rng, cfg)
+        plans = layout(rng, cfg)
         if plans is None:
             continue
         strict = attempt < cfg.max_layout_attempts - 1

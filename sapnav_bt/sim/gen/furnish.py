@@ -1,9 +1,9 @@
 """Furnishing one room: drawing furniture and small objects and placing them.
 
-:class:`_Furnisher` walks a room's areas and places the items of each area's type from the
+:class:`Furnisher` walks a room's areas and places the items of each area's type from the
 furniture table (against or along a wall, in a corner, in the centre, beside or on another
 object, wall-mounted), checking every floor-standing placement with
-:meth:`_RoomCtx.connected_with`; it also draws each object's colour, material, size and shape.
+:meth:`RoomCtx.connected_with`; it also draws each object's colour, material, size and shape.
 """
 
 from __future__ import annotations
@@ -12,14 +12,14 @@ import numpy as np
 
 from .catalogue import FurnitureTable, ItemSpec
 from .config import GeneratorConfig
-from .geometry import FRect, _inside, _overlap
-from .occupancy import _FREE_TOP, _Obj, _RoomCtx, _wall_sides, _yaw_of
+from .geometry import FRect, inside, overlap
+from .occupancy import FREE_TOP, Obj, RoomCtx, wall_sides, yaw_of
 
 _FLOOR_KINDS = ("against_wall", "along_wall", "corner", "centre")
 _SIDE_DEFAULTS = {"nightstand": "lateral", "office chair": "front", "coffee table": "front"}
 
 
-class _Furnisher:
+class Furnisher:
     """Draws and places the objects of one room, area by area."""
 
     def __init__(
@@ -56,7 +56,7 @@ class _Furnisher:
         fp = self.table.categories[cat].footprint
         return fp == "round" or (fp == "any" and self.rng.random() < 0.4)
 
-    def _attributes(self, o: _Obj) -> None:
+    def attributes(self, o: Obj) -> None:
         spec = self.table.categories[o.category]
         o.size = "small" if o.dims_norm < 1 / 3 else "medium" if o.dims_norm < 2 / 3 else "large"
         h = o.top - o.bottom
@@ -94,21 +94,21 @@ class _Furnisher:
     # -- checks --------------------------------------------------------------------------
     def _floor_ok(
         self,
-        ctx: _RoomCtx,
-        o: _Obj,
+        ctx: RoomCtx,
+        o: Obj,
         box: FRect,
         required: bool,
         gap: float = 0.03,
-        ignore: _Obj | None = None,
+        ignore: Obj | None = None,
     ) -> bool:
         bb = o.aabb
-        if not _inside(bb, box):
+        if not inside(bb, box):
             return False
-        if any(_overlap(bb, k) for k in ctx.keepout):
+        if any(overlap(bb, k) for k in ctx.keepout):
             return False
-        if any(_overlap(bb, f.aabb, gap) for f in ctx.floor if f is not ignore):
+        if any(overlap(bb, f.aabb, gap) for f in ctx.floor if f is not ignore):
             return False
-        blocks = o.top >= _FREE_TOP
+        blocks = o.top >= FREE_TOP
         if blocks:  # required items may exceed the coverage cap a little
             area = (bb[2] - bb[0]) * (bb[3] - bb[1])
             cap = self.cfg.max_floor_coverage + (0.1 if required else 0.0)
@@ -116,8 +116,8 @@ class _Furnisher:
                 return False
         return not blocks or ctx.connected_with(o)
 
-    def _usable(self, ctx: _RoomCtx, area: FRect) -> FRect:
-        walls = {(nx, ny) for nx, ny, *_ in _wall_sides(area, ctx.rect)}
+    def _usable(self, ctx: RoomCtx, area: FRect) -> FRect:
+        walls = {(nx, ny) for nx, ny, *_ in wall_sides(area, ctx.rect)}
         inner = 0.05
         return (
             area[0] + (self.wall_off if (1.0, 0.0) in walls else inner),
@@ -127,21 +127,21 @@ class _Furnisher:
         )
 
     # -- placements ----------------------------------------------------------------------
-    def _new(self, cat: str, yaw_q: int = 0) -> _Obj:
+    def _new(self, cat: str, yaw_q: int = 0) -> Obj:
         w, d, h, norm = self._dims(cat)
-        return _Obj(cat, 0.0, 0.0, w, d, yaw_q, 0.0, h, self._round(cat), norm)
+        return Obj(cat, 0.0, 0.0, w, d, yaw_q, 0.0, h, self._round(cat), norm)
 
     def _against_wall(
-        self, ctx: _RoomCtx, area: FRect, cat: str, required: bool, side_on: bool = False
-    ) -> _Obj | None:
+        self, ctx: RoomCtx, area: FRect, cat: str, required: bool, side_on: bool = False
+    ) -> Obj | None:
         """Back against a wall, front to the room (``side_on``: a long side to the wall)."""
-        sides = _wall_sides(area, ctx.rect)
+        sides = wall_sides(area, ctx.rect)
         if not sides:
             return None
         box = self._usable(ctx, area)
         for _ in range(24 if required else 7):
             nx, ny, _line, _s0, _s1 = sides[int(self.rng.integers(0, len(sides)))]
-            yaw_q = _yaw_of(nx, ny)
+            yaw_q = yaw_of(nx, ny)
             if side_on:
                 yaw_q = (yaw_q + (1 if self.rng.random() < 0.5 else 3)) % 4
             o = self._new(cat, yaw_q)
@@ -163,8 +163,8 @@ class _Furnisher:
                 return o
         return None
 
-    def _corner(self, ctx: _RoomCtx, area: FRect, cat: str, required: bool) -> _Obj | None:
-        sides = _wall_sides(area, ctx.rect)
+    def _corner(self, ctx: RoomCtx, area: FRect, cat: str, required: bool) -> Obj | None:
+        sides = wall_sides(area, ctx.rect)
         xs = [s for s in sides if s[0] != 0.0]
         ys = [s for s in sides if s[1] != 0.0]
         if not xs or not ys:
@@ -174,7 +174,7 @@ class _Furnisher:
             sx = xs[int(self.rng.integers(0, len(xs)))]
             sy = ys[int(self.rng.integers(0, len(ys)))]
             facing = sx if self.rng.random() < 0.5 else sy
-            o = self._new(cat, _yaw_of(facing[0], facing[1]))
+            o = self._new(cat, yaw_of(facing[0], facing[1]))
             hx, hy = o.half
             o.x = box[0] + hx if sx[0] > 0 else box[2] - hx
             o.y = box[1] + hy if sy[1] > 0 else box[3] - hy
@@ -183,7 +183,7 @@ class _Furnisher:
                 return o
         return None
 
-    def _centre(self, ctx: _RoomCtx, area: FRect, cat: str, required: bool) -> _Obj | None:
+    def _centre(self, ctx: RoomCtx, area: FRect, cat: str, required: bool) -> Obj | None:
         box = self._usable(ctx, area)
         for _ in range(14 if required else 7):
             o = self._new(cat, int(self.rng.integers(0, 4)))
@@ -202,8 +202,8 @@ class _Furnisher:
         return None
 
     def _beside(
-        self, ctx: _RoomCtx, area: FRect, item: ItemSpec, parents: list[str], required: bool
-    ) -> _Obj | None:
+        self, ctx: RoomCtx, area: FRect, item: ItemSpec, parents: list[str], required: bool
+    ) -> Obj | None:
         cands = [f for f in ctx.floor if f.category in parents]
         if not cands:
             return None
@@ -224,7 +224,7 @@ class _Furnisher:
             if is_lat and par.against_wall:
                 o = self._new(item.category, par.yaw_q)
             else:
-                o = self._new(item.category, _yaw_of(-ux, -uy))
+                o = self._new(item.category, yaw_of(-ux, -uy))
             phx, phy = par.half
             hx, hy = o.half
             gap = float(self.rng.uniform(*item.gap))
@@ -248,8 +248,8 @@ class _Furnisher:
                 return o
         return None
 
-    def _on(self, ctx: _RoomCtx, cat: str, parents: list[str], required: bool) -> _Obj | None:
-        cands = [f for f in ctx.floor if f.category in parents and f.top >= _FREE_TOP]
+    def _on(self, ctx: RoomCtx, cat: str, parents: list[str], required: bool) -> Obj | None:
+        cands = [f for f in ctx.floor if f.category in parents and f.top >= FREE_TOP]
         if not cands:
             return None
         spec = self.table.categories[cat]
@@ -276,22 +276,22 @@ class _Furnisher:
                 continue
             bb = o.aabb
             inner = (par.x - ihx, par.y - ihy, par.x + ihx, par.y + ihy)
-            if not _inside(bb, inner):
+            if not inside(bb, inner):
                 continue
-            if any(_overlap(bb, s.aabb, 0.01) for s in ctx.stacked if s.on is par):
+            if any(overlap(bb, s.aabb, 0.01) for s in ctx.stacked if s.on is par):
                 continue
             return o
         return None
 
-    def _wall_mounted(self, ctx: _RoomCtx, area: FRect, cat: str, required: bool) -> _Obj | None:
-        sides = _wall_sides(area, ctx.rect)
+    def _wall_mounted(self, ctx: RoomCtx, area: FRect, cat: str, required: bool) -> Obj | None:
+        sides = wall_sides(area, ctx.rect)
         spec = self.table.categories[cat]
         if not sides or spec.mount is None:
             return None
         half_t = self.cfg.wall_thickness / 2.0
         for _ in range(10 if required else 6):
             nx, ny, line, s0, s1 = sides[int(self.rng.integers(0, len(sides)))]
-            o = self._new(cat, _yaw_of(nx, ny))
+            o = self._new(cat, yaw_of(nx, ny))
             o.depth = 0.1
             o.wall_mounted = True
             h = o.top
@@ -323,17 +323,17 @@ class _Furnisher:
                 o.x, o.y = along, round(perp, 3)
                 reach = (o.x - hw, min(perp, perp + ny * 0.5), o.x + hw, max(perp, perp + ny * 0.5))
             bb = o.aabb
-            if any(_overlap(bb, m.aabb, 0.05) for m in ctx.mounted):
+            if any(overlap(bb, m.aabb, 0.05) for m in ctx.mounted):
                 continue
-            if any(_overlap(reach, f.aabb) and f.top > o.bottom for f in ctx.floor):
+            if any(overlap(reach, f.aabb) and f.top > o.bottom for f in ctx.floor):
                 continue
             return o
         return None
 
     # -- driver --------------------------------------------------------------------------
-    def _place(self, ctx: _RoomCtx, area: FRect, item: ItemSpec, required: bool) -> _Obj | None:
+    def _place(self, ctx: RoomCtx, area: FRect, item: ItemSpec, required: bool) -> Obj | None:
         for pl in item.place:
-            o: _Obj | None = None
+            o: Obj | None = None
             if pl == "against_wall":
                 o = self._against_wall(ctx, area, item.category, required)
             elif pl == "along_wall":
@@ -352,7 +352,7 @@ class _Furnisher:
                 return o
         return None
 
-    def furnish(self, ctx: _RoomCtx) -> int:
+    def furnish(self, ctx: RoomCtx) -> int:
         """Place every drawn item in ``ctx``; returns how many required items failed."""
         failed = 0
         for atype, area in ctx.areas:
@@ -391,7 +391,7 @@ class _Furnisher:
                         ctx.stacked.append(o)
                     else:
                         ctx.floor.append(o)
-                        if o.top >= _FREE_TOP:
+                        if o.top >= FREE_TOP:
                             bb = o.aabb
                             ctx.covered += (bb[2] - bb[0]) * (bb[3] - bb[1])
                 if item.required and n > 0 and placed == 0:

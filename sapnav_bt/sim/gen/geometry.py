@@ -6,14 +6,14 @@ multiples of the raster resolution; furniture is placed in metres (:data:`FRect`
 
 from __future__ import annotations
 
-_DM = 0.1  # layout unit: one decimetre
+DM = 0.1  # layout unit: one decimetre
 IRect = tuple[int, int, int, int]
 """A rectangle in decimetres ``(x0, y0, x1, y1)``."""
 FRect = tuple[float, float, float, float]
 """A rectangle in metres ``(x0, y0, x1, y1)``."""
 
 
-def _split_rect(r: IRect, cut: int, along_x: bool) -> tuple[IRect, IRect]:
+def split_rect(r: IRect, cut: int, along_x: bool) -> tuple[IRect, IRect]:
     """Cut ``r`` in two at ``x = cut`` (``along_x``) or at ``y = cut``."""
     x0, y0, x1, y1 = r
     if along_x:  # cut at x = cut
@@ -21,32 +21,32 @@ def _split_rect(r: IRect, cut: int, along_x: bool) -> tuple[IRect, IRect]:
     return (x0, y0, x1, cut), (x0, cut, x1, y1)
 
 
-def _rect_area(r: IRect) -> int:
+def rect_area(r: IRect) -> int:
     """Area in square decimetres."""
     return (r[2] - r[0]) * (r[3] - r[1])
 
 
-def _short(r: IRect) -> int:
+def short(r: IRect) -> int:
     """Length of the shorter side."""
     return min(r[2] - r[0], r[3] - r[1])
 
 
-def _m(v: int) -> float:
+def dm_to_m(v: int) -> float:
     """Decimetres to metres, rounded to the millimetre."""
-    return round(v * _DM, 3)
+    return round(v * DM, 3)
 
 
-def _frect(r: IRect) -> FRect:
+def frect(r: IRect) -> FRect:
     """A decimetre rectangle in metres."""
-    return (_m(r[0]), _m(r[1]), _m(r[2]), _m(r[3]))
+    return (dm_to_m(r[0]), dm_to_m(r[1]), dm_to_m(r[2]), dm_to_m(r[3]))
 
 
-def _overlap(a: FRect, b: FRect, gap: float = 0.0) -> bool:
+def overlap(a: FRect, b: FRect, gap: float = 0.0) -> bool:
     """Whether ``a`` and ``b`` overlap, or come closer than ``gap``."""
     return a[0] < b[2] + gap and b[0] < a[2] + gap and a[1] < b[3] + gap and b[1] < a[3] + gap
 
 
-def _inside(a: FRect, box: FRect) -> bool:
+def inside(a: FRect, box: FRect) -> bool:
     """Whether ``a`` lies within ``box`` (to 1e-9)."""
     return (
         box[0] - 1e-9 <= a[0]

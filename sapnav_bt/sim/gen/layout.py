@@ -1,8 +1,8 @@
 """The floor plan: rooms, their types and the doors between them, in integer decimetres.
 
 A BSP split of a rectangular footprint gives the rooms; an open-plan room holding two or three
-functional areas is reserved first as a strip of the footprint.  :func:`_boundaries` finds
-every shared wall exactly and :func:`_door_edges` chooses which of them get a door (a spanning
+functional areas is reserved first as a strip of the footprint.  :func:`boundaries` finds
+every shared wall exactly and :func:`door_edges` chooses which of them get a door (a spanning
 tree plus a few loops), so every room is reachable from every other.
 """
 
@@ -16,11 +16,11 @@ from typing import Literal
 import numpy as np
 
 from .config import GeneratorConfig
-from .geometry import _DM, IRect, _rect_area, _short, _split_rect
+from .geometry import DM, IRect, rect_area, short, split_rect
 
 
 @dataclass
-class _RoomPlan:
+class RoomPlan:
     rect: IRect
     areas: list[tuple[str, IRect]]
     id: str = ""
@@ -69,12 +69,12 @@ def _bsp(rng: np.random.Generator, rect: IRect, n: int, min_side: int) -> list[I
         lo, hi = (x0, x1) if along_x else (y0, y1)
         cut = lo + round(float(rng.uniform(0.33, 0.67)) * (hi - lo))
         cut = min(max(cut, lo + min_side), hi - min_side)
-        a, b = _split_rect(leaves[i], cut, along_x)
+        a, b = split_rect(leaves[i], cut, along_x)
         leaves[i : i + 1] = [a, b]
     return leaves
 
 
-def _boundaries(rects: list[IRect]) -> list[_Seg]:
+def boundaries(rects: list[IRect]) -> list[_Seg]:
     """Every maximal boundary segment between two rooms or a room and the outside."""
     segs: list[_Seg] = []
     for axis in ("x", "y"):
@@ -209,10 +209,10 @@ def _choose_types(
     return types
 
 
-def _layout(rng: np.random.Generator, cfg: GeneratorConfig) -> list[_RoomPlan] | None:
+def layout(rng: np.random.Generator, cfg: GeneratorConfig) -> list[RoomPlan] | None:
     """One attempt at a floor plan: rooms (rect + areas) with types; ``None`` to retry."""
     n = int(rng.integers(cfg.room_count[0], cfg.room_count[1] + 1))
-    min_side = round(cfg.min_room_side / _DM)
+    min_side = round(cfg.min_room_side / DM)
     k = 1
     if rng.random() < cfg.p_open_plan:
         k = 3 if rng.random() < cfg.p_three_areas else 2
@@ -226,7 +226,7 @@ def _layout(rng: np.random.Generator, cfg: GeneratorConfig) -> list[_RoomPlan] |
     if rng.random() < 0.5:
         W, H = H, W
     foot: IRect = (0, 0, W, H)
-    plans: list[_RoomPlan] = []
+    plans: list[RoomPlan] = []
     rest = foot
     if k > 1:
         along_x = W >= H
@@ -234,9 +234,9 @@ def _layout(rng: np.random.Generator, cfg: GeneratorConfig) -> list[_RoomPlan] |
         frac = (1.0 + 0.8 * (k - 1)) / eff * float(rng.uniform(0.95, 1.25))
         strip = min(max(round(frac * long_len), min_side), long_len - min_side)
         if rng.random() < 0.5:
-            op, rest = _split_rect(foot, strip, along_x)
+            op, rest = split_rect(foot, strip, along_x)
         else:
-            rest, op = _split_rect(foot, long_len - strip, along_x)
+            rest, op = split_rect(foot, long_len - strip, along_x)
         ox0, oy0, ox1, oy1 = op
         op_along_x = (ox1 - ox0) >= (oy1 - oy0)
         op_len = (ox1 - ox0) if op_along_x else (oy1 - oy0)
@@ -264,7 +264,7 @@ def _layout(rng: np.random.Generator, cfg: GeneratorConfig) -> list[_RoomPlan] |
                 zip(combo, rects, strict=True),
                 key=lambda a: -(a[1][2] - a[1][0]) * (a[1][3] - a[1][1]),
             )
-            plans.append(_RoomPlan(op, [(t, r) for t, r in areas]))
+            plans.append(RoomPlan(op, [(t, r) for t, r in areas]))
         else:
             rest = foot  # the strip was too short for two areas: no open-plan room
     n_rest = n - len(plans)
@@ -274,7 +274,7 @@ def _layout(rng: np.random.Generator, cfg: GeneratorConfig) -> list[_RoomPlan] |
     taken = tuple(plans[0].areas[j][0] for j in range(len(plans[0].areas))) if plans else ()
     types = _choose_types(rng, n_rest, taken, cfg, n)
     all_rects = [p.rect for p in plans] + leaves
-    segs = _boundaries(all_rects)
+    segs = boundaries(all_rects)
     degree = [0] * len(all_rects)
     for s in segs:
         if s.a is not None and s.b is not None and s.s1 - s.s0 >= 16:
@@ -284,32 +284,32 @@ def _layout(rng: np.random.Generator, cfg: GeneratorConfig) -> list[_RoomPlan] |
     free = list(range(len(leaves)))
     assigned: dict[int, str] = {}
     if "hallway" in types:
-        best = max(free, key=lambda i: (degree[i + offset], -_rect_area(leaves[i])))
+        best = max(free, key=lambda i: (degree[i + offset], -rect_area(leaves[i])))
         assigned[best] = "hallway"
         free.remove(best)
         types.remove("hallway")
     noisy = [(t, _NOMINAL_M2[t] * float(rng.uniform(0.75, 1.3))) for t in types]
     noisy.sort(key=lambda tv: -tv[1])
-    free.sort(key=lambda i: -_rect_area(leaves[i]))
+    free.sort(key=lambda i: -rect_area(leaves[i]))
     for t, _ in noisy:  # biggest types first, each to the biggest leaf wide enough for it
-        need = round(_MIN_SHORT_M.get(t, 0.0) / _DM)
-        fits = [i for i in free if _short(leaves[i]) >= need]
-        i = fits[0] if fits else max(free, key=lambda j: (_short(leaves[j]), _rect_area(leaves[j])))
+        need = round(_MIN_SHORT_M.get(t, 0.0) / DM)
+        fits = [i for i in free if short(leaves[i]) >= need]
+        i = fits[0] if fits else max(free, key=lambda j: (short(leaves[j]), rect_area(leaves[j])))
         assigned[i] = t
         free.remove(i)
     for i, leaf in enumerate(leaves):
-        plans.append(_RoomPlan(leaf, [(assigned[i], leaf)]))
+        plans.append(RoomPlan(leaf, [(assigned[i], leaf)]))
     return plans
 
 
-def _door_edges(
-    rng: np.random.Generator, plans: list[_RoomPlan], segs: list[_Seg], cfg: GeneratorConfig
+def door_edges(
+    rng: np.random.Generator, plans: list[RoomPlan], segs: list[_Seg], cfg: GeneratorConfig
 ) -> list[_Seg] | None:
     """Choose the segments that get a door: a spanning tree plus extra loops."""
     lo_w = cfg.door_width[0]
     min_len = lo_w + 2.0 * (cfg.door_wall_margin + cfg.wall_thickness / 2.0) + 0.02
     cand = [
-        s for s in segs if s.a is not None and s.b is not None and (s.s1 - s.s0) * _DM >= min_len
+        s for s in segs if s.a is not None and s.b is not None and (s.s1 - s.s0) * DM >= min_len
     ]
     types = [p.type for p in plans]
 

@@ -1,6 +1,6 @@
 """Objects being placed and the placement state of one room.
 
-:class:`_RoomCtx` holds a room-local occupancy grid built the way the rasteriser builds the
+:class:`RoomCtx` holds a room-local occupancy grid built the way the rasteriser builds the
 world (walls two cells thick, door gaps cut): free floor eroded by the agent radius must stay
 connected from each door to every other door and to the space next to every object.
 """
@@ -17,11 +17,11 @@ from ..house import Door
 from .config import GeneratorConfig
 from .geometry import FRect
 
-_FREE_TOP = 0.05  # objects lower than this (rugs) do not block the agent
+FREE_TOP = 0.05  # objects lower than this (rugs) do not block the agent
 
 
 @dataclass
-class _Obj:
+class Obj:
     category: str
     x: float
     y: float
@@ -32,7 +32,7 @@ class _Obj:
     top: float
     round_fp: bool
     dims_norm: float
-    on: _Obj | None = None
+    on: Obj | None = None
     wall_mounted: bool = False
     against_wall: bool = False
     colour: str = ""
@@ -61,21 +61,21 @@ class _Obj:
 _QUARTERS = ((1, 0), (0, 1), (-1, 0), (0, -1))
 
 
-def _yaw_of(nx: float, ny: float) -> int:
+def yaw_of(nx: float, ny: float) -> int:
     return _QUARTERS.index((round(nx), round(ny)))
 
 
 @dataclass
-class _RoomCtx:
+class RoomCtx:
     """Placement state of one room: its geometry, doors, objects and navigation grid."""
 
     rect: FRect
     areas: list[tuple[str, FRect]]
     doors: list[Door]
     cfg: GeneratorConfig
-    floor: list[_Obj] = field(default_factory=list)
-    mounted: list[_Obj] = field(default_factory=list)
-    stacked: list[_Obj] = field(default_factory=list)
+    floor: list[Obj] = field(default_factory=list)
+    mounted: list[Obj] = field(default_factory=list)
+    stacked: list[Obj] = field(default_factory=list)
     keepout: list[FRect] = field(default_factory=list)
     base_free: npt.NDArray[np.bool_] = field(default_factory=lambda: np.zeros((1, 1), bool))
     approaches: list[tuple[int, int]] = field(default_factory=list)
@@ -130,11 +130,11 @@ class _RoomCtx:
         r1 = int(np.searchsorted(ys, box[3] + 1e-9, side="right"))
         return slice(r0, r1), slice(c0, c1)
 
-    def connected_with(self, extra: _Obj | None) -> bool:
+    def connected_with(self, extra: Obj | None) -> bool:
         """Whether free floor stays connected between doors and next to every object."""
         free = self.base_free.copy()
-        blockers = [o for o in self.floor if o.top >= _FREE_TOP]
-        if extra is not None and extra.top >= _FREE_TOP:
+        blockers = [o for o in self.floor if o.top >= FREE_TOP]
+        if extra is not None and extra.top >= FREE_TOP:
             blockers.append(extra)
         for o in blockers:
             free[self._mask(o.aabb)] = False
@@ -156,7 +156,7 @@ class _RoomCtx:
         return True
 
 
-def _wall_sides(area: FRect, room: FRect) -> list[tuple[float, float, float, float, float]]:
+def wall_sides(area: FRect, room: FRect) -> list[tuple[float, float, float, float, float]]:
     """The area's edges lying on the room boundary: ``(nx, ny, line, s0, s1)``, inward normal."""
     ax0, ay0, ax1, ay1 = area
     out = []
