@@ -262,15 +262,20 @@ def cmd_run(args: argparse.Namespace) -> int:
         f"({episode.granularity.value}, {episode.geodesic_distance:.1f} m from the goal)"
     )
 
-    def on_step(step: int, obs, action, ag) -> None:  # type: ignore[no-untyped-def]
-        if args.show_tree and isinstance(ag, NavAgent):
-            print(f"--- step {step}: {action.name}")
-            print(ag.unicode_tree())
-        if recorder is not None:
-            recorder.log_step(step, obs, action, ag)
+    if args.show_tree:  # the tick view: a post-tick handler of the agent's tree
+
+        def show(_tree: object) -> None:
+            action = agent.blackboard_value("action")
+            name = getattr(action, "name", str(action))
+            print(f"--- step {agent.blackboard_value('step')}: {name}")
+            print(agent.unicode_tree())
+
+        agent.add_post_tick_handler(show)
+    if recorder is not None:
+        recorder.attach(agent)
 
     try:
-        result = run_episode(env, agent, episode, on_step=on_step)
+        result = run_episode(env, agent, episode)
     finally:
         if recorder is not None:
             recorder.close()

@@ -1,6 +1,6 @@
 """The project's standing quality gates, run as part of the test suite.
 
-ruff (lint + format), mypy (strict, on the package) and import-linter (DESIGN.md section 3's
+ruff (lint + format), mypy (strict, on the package) and import-linter (docs/architecture.md's
 dependency direction and the no-ground-truth contract) must all pass; CI runs this file.
 """
 

@@ -27,7 +27,7 @@ def test_quick_start_has_exactly_two_commands() -> None:
     assert "pip install" in lines[0] and "sapnav " in lines[0]
     assert "pip install" in lines[1] and "pytest" in lines[1]
     ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
-    assert lines[1].replace("python -m", "python -m") in ci, ".ci/run must run the test command"
+    assert lines[1] in ci, ".ci/run must run the README's test command verbatim"
 
 
 def test_main_job_runs(tmp_path: Path) -> None:

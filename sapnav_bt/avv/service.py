@@ -73,6 +73,7 @@ class SufficiencyResult:
     score: int | None
     view: VerificationView | None
     note: str
+    model_error: bool = False
 
 
 @dataclass
@@ -160,17 +161,19 @@ class AVV:
                 state.record(2, obs, self.fallback_view(cand))
                 self.log(candidate_id).scores.append(2)
             return SufficiencyResult(False, None, None, "candidate not in view")
-        note = ""
         try:
             s = int(perception.score_sufficiency(obs, view.detection).score)
-        except PerceptionError as exc:
-            s = 2
+        except PerceptionError as exc:  # policy: insufficient, whatever τ is
+            view.score = 2
+            state.record(2, obs, view)
+            self.log(candidate_id).scores.append(2)
             note = f"sufficiency could not be answered ({exc}); counted as insufficient"
+            return SufficiencyResult(False, 2, None, note, model_error=True)
         view.score = s
         state.record(s, obs, view)
         self.log(candidate_id).scores.append(s)
         ok = s >= self.tau
-        return SufficiencyResult(ok, s, view if ok else None, note or f"s = {s} (τ = {self.tau})")
+        return SufficiencyResult(ok, s, view if ok else None, f"s = {s} (τ = {self.tau})")
 
     def begin_reposition(
         self, candidate_id: int, cand: ObjectCandidate, pose: Pose

@@ -56,7 +56,7 @@ class SufficiencyCheck(SapNavBehaviour):
         cid, cand = found
         result = self.avv.evaluate(cid, cand, self.observation, self.perception)
         self.feedback_message = result.note
-        if result.score is not None and result.note.startswith("sufficiency could not"):
+        if result.model_error:
             self.event(result.note)
         if result.sufficient:
             self.bb.set("verify_with", result.view)
@@ -273,7 +273,7 @@ class Blacklist(SapNavBehaviour):
 
     PORTS = ("world",)
     READS = ("candidate", "rejection")
-    WRITES = ("candidate", "rejection", "pending_query", "events")
+    WRITES = ("candidate", "rejection", "verify_with", "events")
 
     def update(self) -> Status:
         """Record the rejection."""
@@ -286,6 +286,7 @@ class Blacklist(SapNavBehaviour):
         self.event(f"candidate {cid} rejected: {reason}")
         self.bb.set("candidate", None)
         self.bb.set("rejection", None)
+        self.bb.set("verify_with", None)  # never verify the next candidate with this view
         self.feedback_message = f"blacklisted {cid}: {reason}"
         return Status.FAILURE
 

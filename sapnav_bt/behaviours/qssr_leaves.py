@@ -55,7 +55,7 @@ class SpatialQuery(SapNavBehaviour):
 
     PORTS = ("world", "qssr", "perception")
     READS = ("goal", "candidate")
-    WRITES = ("pending_query", "rejection", "events")
+    WRITES = ("pending_query", "rejection")
 
     def update(self) -> Status:
         """One query (cached per candidate and room version inside QSSR)."""

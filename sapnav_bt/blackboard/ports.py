@@ -6,7 +6,7 @@ call a leaf makes, and the tree validator (:mod:`sapnav_bt.trees.validate`) chec
 tree is built, that every port a leaf needs is provided. The concrete services —
 :class:`~sapnav_bt.mapping.world.WorldModel`, :class:`~sapnav_bt.perception.suite.
 PerceptionSuite`, :class:`~sapnav_bt.qssr.service.QSSR`, :class:`~sapnav_bt.avv.service.AVV`
-— satisfy these protocols (``tests/blackboard/test_ports.py`` checks it, and mypy checks it
+— satisfy these protocols (``tests/testing/test_fakes.py`` checks it, and mypy checks it
 where ``NavAgent`` hands them over), and so do the fakes in :mod:`sapnav_bt.testing.fakes`.
 
 The protocols are ``runtime_checkable``: writing a value that lacks a port's members to a

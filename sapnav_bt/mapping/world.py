@@ -137,7 +137,7 @@ class WorldModel:
 
     @property
     def unreachable_frontiers(self) -> frozenset[int]:
-        """Frontiers the planner could not reach this episode (exploration skips them)."""
+        """Frontiers the planner could not reach for this goal (exploration skips them)."""
         return frozenset(self._unreachable_frontiers)
 
     def mark_frontier_unreachable(self, frontier_id: int) -> None:

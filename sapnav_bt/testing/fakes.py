@@ -264,7 +264,7 @@ class FakeWorld:
       one point ``distance`` metres from the centre along −x); :meth:`set_approach` sets them
       per candidate (``[]``: no navigable point).
     * ``frontiers``: :meth:`best_frontier` picks from them (``previous`` if still eligible,
-      else the first one not excluded, visited or unreachable).
+      else the first one neither excluded nor visited).
     * ``detections``: the ids :meth:`add_detections` returns per call (default ``[]``).
 
     Records ``blacklisted`` (id → reason) and ``blacklist_calls``, ``step_calls``,
@@ -338,9 +338,13 @@ class FakeWorld:
         return self.detection_ids.popleft() if self.detection_ids else []
 
     def best_frontier(self, previous: int | None, exclude: Iterable[int] = ()) -> Frontier | None:
-        """``previous`` while it is eligible, else the first eligible frontier."""
+        """``previous`` while it is eligible, else the first eligible frontier.
+
+        Like ``WorldModel.best_frontier``, only ``exclude`` (and visited frontiers) are
+        skipped: a leaf must pass ``unreachable_frontiers`` itself.
+        """
         self.calls.append("best_frontier")
-        skip = set(exclude) | self._unreachable
+        skip = set(exclude)
         pool = [f for f in self.frontier_pool if f.id not in skip]
         for f in pool:
             if f.id == previous:
@@ -359,7 +363,7 @@ class FakeWorld:
         return frozenset(self._unreachable)
 
     def mark_frontier_unreachable(self, frontier_id: int) -> None:
-        """Record an unreachable frontier (never offered again)."""
+        """Record an unreachable frontier (offered again unless the caller excludes it)."""
         self.calls.append("mark_frontier_unreachable")
         self._unreachable.add(frontier_id)
 
@@ -903,7 +907,6 @@ class FakeAVV:
             if not track.history:
                 self._record(candidate_id, 2, self.fallback_view(cand))
             return SufficiencyResult(False, None, None, "candidate not in view")
-        note = ""
         try:
             if self.scores is None:
                 s = int(perception.score_sufficiency(obs, view.detection).score)
@@ -911,13 +914,15 @@ class FakeAVV:
                 item = _take(self.scores, f"evaluate(candidate {candidate_id})")
                 assert isinstance(item, int)
                 s = item
-        except PerceptionError as exc:
-            s = 2
+        except PerceptionError as exc:  # as the real AVV: insufficient, whatever τ is
+            view.score = 2
+            self._record(candidate_id, 2, view)
             note = f"sufficiency could not be answered ({exc}); counted as insufficient"
+            return SufficiencyResult(False, 2, None, note, model_error=True)
         view.score = s
         self._record(candidate_id, s, view)
         ok = s >= self.tau
-        return SufficiencyResult(ok, s, view if ok else None, note or f"s = {s} (τ = {self.tau})")
+        return SufficiencyResult(ok, s, view if ok else None, f"s = {s} (τ = {self.tau})")
 
     def attempts(self, candidate_id: int) -> int:
         """Repositions started for a candidate."""

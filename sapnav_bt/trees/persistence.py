@@ -31,7 +31,7 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import ValidationError
 
-from .. import __version__
+from .._version import __version__
 from ..core.errors import FileFormatError, SapNavError
 from ..core.grid import GridSpec
 from ..qssr.rooms import RoomRecord

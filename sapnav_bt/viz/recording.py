@@ -1,7 +1,8 @@
 """EpisodeRecorder: one episode as a rerun recording (.rrd), scrubbable step by step.
 
-The recorder is an ``on_step`` callback for :func:`sapnav_bt.eval.runner.run_episode` (and
-``sapnav run --record FILE.rrd``). At every step, on the ``step`` sequence timeline, it logs
+The recorder is a py_trees post-tick handler of the agent (``recorder.attach(agent)``, as
+``sapnav run --record FILE.rrd`` does), or an ``on_step`` callback for
+:func:`sapnav_bt.eval.runner.run_episode` (``recorder.log_step``). At every step, on the ``step`` sequence timeline, it logs
 what the agent saw (camera), what it believes (its *own* maps, never the simulator's ground
 truth), what its behaviour tree did (a graph coloured by status, a text snapshot, the status
 changes) and a few counters. It reads only the agent (``NavAgent``), so it works the same
@@ -231,6 +232,21 @@ class EpisodeRecorder:
         self._diff = qa.ServiceDiff()
 
     # -- the step callback -------------------------------------------------------------
+    def attach(self, agent: NavAgent) -> None:
+        """Log every tick of ``agent`` from then on, as a post-tick handler of its tree.
+
+        The handler runs right after the tick (the tick's action and observation are on the
+        agent's blackboard), so nothing has to be threaded through the episode loop.
+        """
+
+        def handler(_tree: object) -> None:
+            obs = agent.blackboard_value("observation")
+            action = agent.blackboard_value("action")
+            if isinstance(obs, Observation) and action is not None:
+                self.log_step(obs.step, obs, action, agent)
+
+        agent.add_post_tick_handler(handler)
+
     def log_step(self, step: int, obs: Observation, action: object, agent: object) -> None:
         """Log one step (``on_step(step, obs, action, agent)`` of ``run_episode``)."""
         if self._closed:

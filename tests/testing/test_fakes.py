@@ -240,9 +240,10 @@ def test_fake_world_frontiers_keep_the_previous_choice_and_honour_marks() -> Non
     w.mark_frontier_unreachable(2)
     w.mark_frontier_visited(f1)
     assert w.unreachable_frontiers == frozenset({2}) and w.visited_frontiers == [f1]
-    assert w.best_frontier(2) is f3
+    assert w.best_frontier(2) is f2  # like WorldModel: unreachable ones only via exclude
+    assert w.best_frontier(2, exclude=w.unreachable_frontiers) is f3
     w.mark_frontier_visited(f3)
-    assert w.best_frontier(None) is None
+    assert w.best_frontier(None, exclude=w.unreachable_frontiers) is None
 
 
 def test_fake_world_records_map_updates() -> None:

@@ -32,7 +32,7 @@ def test_namespace_is_fresh(sapnav_namespace: str) -> None:
 
 
 def test_leaf_harness_factory(leaf_harness) -> None:  # type: ignore[no-untyped-def]
-    h = leaf_harness(InitialPanorama(turns=2), world=object())
+    h = leaf_harness(InitialPanorama(turns=2))
     assert h.tick() == Status.RUNNING and h.action == Action.TURN_LEFT
 
 
@@ -49,7 +49,7 @@ from sapnav_bt.behaviours.explore import InitialPanorama
 
 def test_fixtures(sapnav_namespace, leaf_harness, small_config, sim_episode):
     assert sapnav_namespace.startswith("/")
-    h = leaf_harness(InitialPanorama(turns=1), world=object())
+    h = leaf_harness(InitialPanorama(turns=1))
     assert h.tick() == Status.RUNNING
     assert small_config.camera.width == 160
     assert sim_episode(7, "scene", max_steps=5).max_steps == 5

@@ -54,11 +54,8 @@ def test_vlfm_fails_cleanly_on_an_impossible_episode() -> None:
         r = run_episode(env, agent, ep)
     assert not r.success
     assert r.error is None
-    assert r.failure_cause in {
-        "step_budget",
-        "stuck",
-        "never_saw_target",
-        "accepted_wrong_object",
-        "stopped_away_from_target",
-    }
-    assert r.steps <= 200
+    # nothing to find: it explores until the budget is spent (or until nothing is left),
+    # never stopping at a candidate
+    assert r.failure_cause in {"step_budget", "never_saw_target"}, r.failure_cause
+    assert not str(r.diagnostics.get("stop_reason") or "").startswith("reached candidate")
+    assert r.steps == 200 or r.diagnostics.get("stop_reason") == "nothing left to explore"
