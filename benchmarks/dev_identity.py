@@ -82,9 +82,22 @@ def main() -> int:
         cfg.write_text(f"camera:\n  width: {cam['width']}\n  height: {cam['height']}\n")
         extra = ["--config", str(cfg)]
     cmd = [
-        sys.executable, "-m", "sapnav_bt.cli", "bench", "--episodes", str(ep_file),
-        "--variants", ",".join(variants), "--workers", str(a.workers),
-        "--profile", profile, "--out", str(out / "run"), "--quiet", *extra,
+        sys.executable,
+        "-m",
+        "sapnav_bt.cli",
+        "bench",
+        "--episodes",
+        str(ep_file),
+        "--variants",
+        ",".join(variants),
+        "--workers",
+        str(a.workers),
+        "--profile",
+        profile,
+        "--out",
+        str(out / "run"),
+        "--quiet",
+        *extra,
     ]
     print(f"{len(subset)} episodes x {len(variants)} variants -> {out}", flush=True)
     subprocess.run(cmd, check=False)

@@ -1,4 +1,4 @@
-"""Episode metrics exactly as the benchmarks define them (LangMap and HM3D-OVON: docs/evaluation.md).
+"""Episode metrics exactly as LangMap and HM3D-OVON define them (docs/evaluation.md).
 
 * **Success** (LangMap / HM3D-OVON): STOP was called and the geodesic distance from the final
   position to the nearest view point of any valid target is within ``success_distance``

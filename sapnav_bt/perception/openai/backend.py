@@ -156,8 +156,8 @@ class OpenAIVLM:
 
     ``vocabulary`` constrains room types and canonicalises parsed names (the package
     vocabulary by default). ``breakers`` shares circuit breakers with other clients of the
-    same endpoint (by default the backend's client has its own). Token usage of every HTTP reply goes to the stats bound with
-    :meth:`bind_stats` under the suite's query names.
+    same endpoint (by default the backend's client has its own). Token usage of every HTTP
+    reply goes to the stats bound with :meth:`bind_stats` under the suite's query names.
     """
 
     def __init__(

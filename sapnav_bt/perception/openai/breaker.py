@@ -191,9 +191,7 @@ class BreakerPool:
         with self._lock:
             b = self._breakers.get(url)
             if b is None:
-                b = CircuitBreaker(
-                    url, failure_threshold=failure_threshold, cooldown_s=cooldown_s
-                )
+                b = CircuitBreaker(url, failure_threshold=failure_threshold, cooldown_s=cooldown_s)
                 self._breakers[url] = b
             elif (b.failure_threshold, b.cooldown_s) != (failure_threshold, cooldown_s):
                 raise ConfigError(
