@@ -4,9 +4,10 @@ The recorder is a py_trees post-tick handler of the agent (``recorder.attach(age
 ``sapnav run --record FILE.rrd`` does), or an ``on_step`` callback for
 :func:`sapnav_bt.eval.runner.run_episode` (``recorder.log_step``). At every step, on the
 ``step`` sequence timeline, it logs what the agent saw (camera), what it believes (its *own*
-maps, never the simulator's ground truth), what its behaviour tree did (a graph coloured by status, a text snapshot, the status
-changes) and a few counters. It reads only the agent (``NavAgent``), so it works the same
-for the embedded simulator, Habitat or a robot; it never imports ``sapnav_bt.sim``.
+maps, never the simulator's ground truth), what its behaviour tree did (a graph coloured by
+status, a text snapshot, the status changes) and a few counters. It reads only the agent
+(``NavAgent``), so it works the same for the embedded simulator, Habitat or a robot; it never
+imports ``sapnav_bt.sim``.
 
 Entity paths (see ``docs/watching.md``):
 
