@@ -25,7 +25,8 @@ def test_every_exported_name_resolves() -> None:
 def test_importing_the_package_is_light() -> None:
     code = (
         "import sys, sapnav_bt; "
-        "print(sorted(m for m in sys.modules if m.startswith(('sapnav_bt.', 'torch', 'cv2'))))"
+        "print(sorted(m for m in sys.modules if m.startswith(('sapnav_bt.', 'torch', 'cv2'))"
+        " and m != 'sapnav_bt._version'))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout

@@ -393,17 +393,24 @@ def test_runner_drives_the_adapter() -> None:
     from sapnav_bt.eval.runner import run_episode
 
     class Scripted:
+        """A scripted agent: the runner's Agent protocol (name, start, act, model_calls)."""
+
+        name = "scripted"
+
         def __init__(self) -> None:
             self.plan: list[Action] = []
 
-        def reset(self, ep: Episode) -> None:
+        def start(self, ep: Episode, first: Any, *, keep_world: bool = False) -> None:
             self.plan = [Action.MOVE_FORWARD, Action.TURN_LEFT, Action.MOVE_FORWARD, Action.STOP]
 
         def act(self, observation: Any) -> Action:
             return self.plan.pop(0)
 
+        def model_calls(self) -> dict[str, int]:
+            return {}
+
     fake = FakeHabitat(trajectory(), [2.0, 1.8, 1.8, 0.2, 0.2])
-    result = run_episode(HabitatEnv(config(), env=fake), Scripted(), episode("7"))  # type: ignore[arg-type]
+    result = run_episode(HabitatEnv(config(), env=fake), Scripted(), episode("7"))
     assert result.error is None
     assert result.stop_called and result.success and result.steps == 4
     assert result.path_length == pytest.approx(0.5)

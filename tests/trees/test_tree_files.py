@@ -111,12 +111,12 @@ class _Mark(SapNavBehaviour):
 
 
 def test_a_slot_takes_user_nodes_without_copying_the_tree() -> None:
-    assert tree_slots(load_tree_file(SHIPPED["sapnav"])) == {"before_explore"}
+    assert tree_slots(load_tree_file(SHIPPED["sapnav"])) == {"before_explore", "candidate_checks"}
     root = build_tree("sapnav", "room", slots={"before_explore": _Mark(name="Mine")})
     act = next(n for n in root.iterate() if n.name == "Act")
     names = [c.name for c in act.children]
     assert names.index("Mine") == names.index("Explore") - 1
-    with pytest.raises(TreeError, match=r"no slot 'nowhere'.*before_explore"):
+    with pytest.raises(TreeError, match=r"no slot 'nowhere'.*before_explore, candidate_checks"):
         build_tree("sapnav", "room", slots={"nowhere": _Mark()})
 
 

@@ -118,7 +118,7 @@ def test_avv_entities_on_an_episode_that_reaches_avv(tmp_path: Path) -> None:
     path = tmp_path / "avv_episode.rrd"
     agent, _, _ = _episode(path, house_id=1, max_steps=300)
     assert agent.avv is not None
-    if not agent.avv.tried:
+    if not any(log.repositions for log in agent.avv.logs.values()):
         pytest.skip("this episode never chose a viewpoint (the simulator or tree changed)")
     chunks = _chunks(path)
     for entity in ("map/viewpoints", "map/v_star", "map/rays", "avv/sufficiency", "avv/tau"):
