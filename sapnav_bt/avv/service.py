@@ -261,7 +261,9 @@ class AVV:
         """``v*`` for a candidate on the current maps (``None`` when no viewpoint is valid).
 
         Viewpoints within ``avoid_radius`` of one already tried for this candidate (and of
-        the agent's own position) are skipped: the view from there was already scored.
+        the agent's own position) are skipped: the view from there was already scored. Of the
+        rest, the best objective wins; ties (within the selector's ``tie_tolerance``) go to
+        the viewpoint nearest the agent (docs/method.md).
         """
         choice = self.selector.select(
             self.world.maps, cand.rows, cand.cols, cand.top_height, (pose.x, pose.y)
@@ -278,7 +280,10 @@ class AVV:
             self.last_choice = None
             return None
         obj = np.where(ok, choice.objective, -np.inf)
-        i = int(np.argmax(obj))
+        # the best objective; ties go to the viewpoint nearest the agent, as the selector's do
+        ties = np.flatnonzero(ok & (obj >= float(obj.max()) - self.selector.tie_tolerance))
+        near = np.hypot(pts[ties, 0] - pose.x, pts[ties, 1] - pose.y)
+        i = int(ties[int(np.argmin(near))])
         bx, by = float(pts[i, 0]), float(pts[i, 1])
         yaw = math.atan2(choice.centre[1] - by, choice.centre[0] - bx)
         choice = replace(

@@ -10,6 +10,9 @@ from ..core.errors import PlanningError
 from ..core.types import Action
 from .base import SapNavBehaviour
 
+STEP_BUDGET_REASON = "step budget"
+"""The ``stop_reason`` of StepBudget's STOP: evaluation never counts it as a success."""
+
 
 class Approach(SapNavBehaviour):
     """Go to a navigable point within ``approach_distance`` of a candidate, face it, STOP.
@@ -68,7 +71,12 @@ class Approach(SapNavBehaviour):
 
 
 class StepBudget(SapNavBehaviour):
-    """STOP when the step budget is spent (SUCCESS); FAILURE while steps remain."""
+    """STOP when the step budget is spent (SUCCESS); FAILURE while steps remain.
+
+    The STOP ends the episode cleanly (a robot must stop); the runner never scores it as a
+    success (``stop_reason == "step budget"`` → failure cause ``step_budget``), as Habitat
+    fails an episode that runs out of steps.
+    """
 
     READS = ("step", "config")
     WRITES = ("stop_reason",)
@@ -80,7 +88,7 @@ class StepBudget(SapNavBehaviour):
         budget = self.config.agent.max_steps
         if step < budget - 1:
             return Status.FAILURE
-        self.bb.set("stop_reason", "step budget")
+        self.bb.set("stop_reason", STEP_BUDGET_REASON)
         self.emit(Action.STOP, "step budget spent")
         return Status.SUCCESS
 

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from ..blackboard.ports import QSSRPort
 from .base import SapNavBehaviour
 
 
 class DetectCandidate(SapNavBehaviour):
-    """The best non-blacklisted object-map candidate of the goal category.
+    """The best non-blacklisted, non-suspended object-map candidate of the goal category.
 
     SUCCESS (writing ``candidate``) when one scores at least ``min_score``; FAILURE
     otherwise. A candidate already chosen stays chosen while it exists and is not
@@ -16,6 +17,7 @@ class DetectCandidate(SapNavBehaviour):
     """
 
     PORTS = ("world",)
+    OPTIONAL_PORTS = ("qssr",)
     READS = ("goal", "candidate")
     WRITES = ("candidate", "events")
 
@@ -30,6 +32,7 @@ class DetectCandidate(SapNavBehaviour):
         """Choose (or keep) a candidate."""
         goal = self.goal
         world = self.world
+        qssr: QSSRPort | None = self.bb.get("qssr")
         current = self.bb.get("candidate")
         pool = [
             c
@@ -37,6 +40,7 @@ class DetectCandidate(SapNavBehaviour):
             if not world.is_blacklisted(c.id)
             and c.max_score >= self.min_score
             and c.n_detections >= self.min_detections
+            and not (qssr is not None and qssr.suspended(c.id))
         ]
         if not pool:
             if current is not None:

@@ -42,8 +42,12 @@ class InitialPanorama(SapNavBehaviour):
 class Explore(SapNavBehaviour):
     """Step toward the best frontier of the value map (VLFM's hysteresis); FAILURE if none.
 
-    RUNNING while it moves. A frontier the planner cannot reach is skipped for the rest of
-    the goal (the world remembers it).
+    RUNNING while it moves. Every frontier is tried (best first) until one can be planned to;
+    one the planner cannot reach is skipped for the rest of the goal (the world remembers
+    it). Only when no frontier is reachable with the navigable map's safety margin are they
+    tried again without it (the bare agent radius: a gap the body fits through but the
+    margin on noisy depth closes) — the last resort before giving up, so it never changes
+    the choice while a frontier is reachable the normal way.
     """
 
     PORTS = ("world",)
@@ -56,34 +60,42 @@ class Explore(SapNavBehaviour):
         obs = self.observation
         world = self.world
         previous = self.bb.get("frontier")
-        for _ in range(5):
-            frontier = world.best_frontier(previous, exclude=world.unreachable_frontiers)
-            if frontier is None:
-                self.bb.set("frontier", None)
-                self.feedback_message = "no frontier left"
-                return Status.FAILURE
-            try:
-                action = world.step_toward(
-                    obs.pose,
-                    [frontier.waypoint],
-                    tolerance=0.25,
-                    goal_key=("frontier", frontier.id),
-                )
-            except PlanningError as exc:
-                world.mark_frontier_unreachable(frontier.id)
-                self.event(f"frontier {frontier.id} unreachable: {exc}")
-                previous = None
-                continue
-            if frontier.id != previous:
-                self.event(
-                    f"frontier {frontier.id} at {frontier.waypoint[0]:.2f},"
-                    f"{frontier.waypoint[1]:.2f}"
-                )
-            self.bb.set("frontier", frontier.id)
-            if action is None:  # reached the frontier point: look around by turning
-                action = Action.TURN_LEFT
-                world.mark_frontier_visited(frontier)
-            self.emit(action, f"frontier {frontier.id}")
-            return Status.RUNNING
-        self.feedback_message = "no reachable frontier"
+        seen_any = False
+        for tight in (False, True):
+            prev = previous
+            while True:
+                skip = world.unreachable_frontiers_tight if tight else world.unreachable_frontiers
+                frontier = world.best_frontier(prev, exclude=skip)
+                if frontier is None:
+                    break
+                seen_any = True
+                try:
+                    action = world.step_toward(
+                        obs.pose,
+                        [frontier.waypoint],
+                        tolerance=0.25,
+                        goal_key=("frontier-tight" if tight else "frontier", frontier.id),
+                        tight=tight,
+                    )
+                except PlanningError as exc:
+                    world.mark_frontier_unreachable(frontier.id, tight=tight)
+                    self.event(
+                        f"frontier {frontier.id} unreachable"
+                        f"{' even without the safety margin' if tight else ''}: {exc}"
+                    )
+                    prev = None
+                    continue
+                if frontier.id != previous:
+                    self.event(
+                        f"frontier {frontier.id} at {frontier.waypoint[0]:.2f},"
+                        f"{frontier.waypoint[1]:.2f}" + (" (tight)" if tight else "")
+                    )
+                self.bb.set("frontier", frontier.id)
+                if action is None:  # reached the frontier point: look around by turning
+                    action = Action.TURN_LEFT
+                    world.mark_frontier_visited(frontier)
+                self.emit(action, f"frontier {frontier.id}")
+                return Status.RUNNING
+        self.bb.set("frontier", None)
+        self.feedback_message = "no reachable frontier" if seen_any else "no frontier left"
         return Status.FAILURE

@@ -48,7 +48,9 @@ class SpatialQuery(SapNavBehaviour):
     """Does the candidate satisfy the goal's room / region constraint (QSSR)?
 
     SUCCESS when it does (or at scene / instance level, where there is none); FAILURE with
-    ``rejection`` set (reason ``spatial: ...``, for the Blacklist node) when it does not;
+    ``rejection`` set (reason ``spatial: ...``, for the Blacklist node) when QSSR is sure it
+    does not; FAILURE alone when QSSR suspended the candidate (an unsure "no": DetectCandidate
+    skips it until its room's evidence changes);
     FAILURE with ``pending_query`` set when its room is not known yet (GoToCandidateRoom then
     goes closer). A candidate that stays unknown after the agent went to it is rejected.
     """
@@ -78,6 +80,9 @@ class SpatialQuery(SapNavBehaviour):
         if verdict.ok:
             self.bb.set("pending_query", None)
             return Status.SUCCESS
+        if verdict.suspended:  # an unsure "no": QSSR asks again when the room's evidence changes
+            self.bb.set("pending_query", None)
+            return Status.FAILURE
         if verdict.ok is None and not qssr.investigated(cid):
             self.bb.set("pending_query", cid)
             return Status.FAILURE

@@ -87,8 +87,13 @@ class WorldPort(Protocol):
         """Frontiers the planner could not reach."""
         ...
 
-    def mark_frontier_unreachable(self, frontier_id: int) -> None:
-        """Skip a frontier the planner cannot reach."""
+    @property
+    def unreachable_frontiers_tight(self) -> frozenset[int]:
+        """Frontiers unreachable even without the safety margin."""
+        ...
+
+    def mark_frontier_unreachable(self, frontier_id: int, tight: bool = False) -> None:
+        """Skip a frontier the planner cannot reach (``tight``: even without the margin)."""
         ...
 
     def step_toward(
@@ -97,8 +102,10 @@ class WorldPort(Protocol):
         goals: Sequence[tuple[float, float]],
         tolerance: float = 0.25,
         goal_key: Hashable | None = None,
+        tight: bool = False,
     ) -> Action | None:
-        """One action toward the nearest goal, ``None`` within tolerance."""
+        """One action toward the nearest goal, ``None`` within tolerance (``tight``: plan
+        without the safety margin)."""
         ...
 
     def face(self, pose: Pose, target: tuple[float, float]) -> Action | None:
@@ -153,6 +160,10 @@ class QSSRPort(Protocol):
 
     def room_type_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> RoomTypeAnswer:
         """``ĉ(o)`` of a footprint (its room, ``C_k`` and the chosen type)."""
+        ...
+
+    def suspended(self, candidate_id: int) -> bool:
+        """Whether an unsure spatial "no" waits for new evidence of the candidate's room."""
         ...
 
     def investigated(self, candidate_id: int) -> bool:

@@ -193,6 +193,18 @@ class QSSRConfig(_Section):
     region_min_confidence: float = Field(
         0.5, ge=0.0, le=1.0, description="a region match below this confidence counts as no"
     )
+    reject_min_confidence: float = Field(
+        0.75,
+        ge=0.0,
+        le=1.0,
+        description="a spatial 'no' at least this confident blacklists the candidate; a less "
+        "confident one suspends it until its room's evidence changes",
+    )
+    max_suspensions: int = Field(
+        2,
+        ge=0,
+        description="how often one candidate may be suspended; the next uncertain 'no' is final",
+    )
 
 
 class AVVConfig(_Section):
@@ -217,6 +229,18 @@ class AVVConfig(_Section):
     )
 
 
+class BaselinesConfig(_Section):
+    """Settings of the baseline trees, each from its authors' code."""
+
+    vlfm_min_detection_score: float = Field(
+        0.4,
+        ge=0.0,
+        le=1.0,
+        description="VLFM's detection threshold for an open-vocabulary detector (its "
+        "non_coco_threshold, 0.4; its COCO detector uses 0.8): detections below it are ignored",
+    )
+
+
 class SapNavConfig(_Section):
     """All settings of a run."""
 
@@ -226,6 +250,7 @@ class SapNavConfig(_Section):
     mapping: MappingConfig = MappingConfig()
     qssr: QSSRConfig = QSSRConfig()
     avv: AVVConfig = AVVConfig()
+    baselines: BaselinesConfig = BaselinesConfig()
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> SapNavConfig:

@@ -90,6 +90,7 @@ class EpisodeDiagnostics:
                         return "spatial_query_rejected_target"
                     if entry.reason.startswith("verif"):
                         return "rejected_true_target"
+        budget_stop = agent is not None and agent.stopped_for_budget()
         if result.stop_called and agent is not None:
             cid = agent.blackboard_value("accepted")
             if cid is None:
@@ -99,9 +100,9 @@ class EpisodeDiagnostics:
                 truth = candidate_truth(cand) if cand is not None else None
                 if truth is not None and truth not in targets:
                     return "accepted_wrong_object"
-                if truth in targets:
+                if truth in targets and not budget_stop:
                     return "stopped_away_from_target"
-        if not result.stop_called and result.steps >= self.episode.max_steps:
+        if budget_stop or (not result.stop_called and result.steps >= self.episode.max_steps):
             return (
                 "step_budget"
                 if self.saw_target or not self.has_ground_truth
@@ -111,8 +112,6 @@ class EpisodeDiagnostics:
             return "never_saw_target"
         if result.stop_called:
             reason = str(agent.blackboard_value("stop_reason") or "") if agent else ""
-            if "budget" in reason:
-                return "step_budget"
             if "nothing left" in reason or "stuck" in reason:
                 return "stuck"
             return "stopped_away_from_target"
@@ -234,4 +233,16 @@ def qssr_diagnostics(agent: NavAgent, raster: Any, episode: Episode) -> dict[str
         right += int(sat == okv)
     out["queries"] = len(decided)
     out["query_accuracy"] = right / len(decided) if decided else None
+    # the belief updates of the spatial query, and the true targets it rejected anyway
+    out.update({f"verdicts_{k}": v for k, v in qssr.stats.items()})
+    targets = set(episode.target_ids)
+    out["spatial_rejected_true_targets"] = sum(
+        1
+        for e in world.blacklist_entries()
+        if e.reason.startswith("spatial")
+        and (c := world.objects.get(e.candidate_id)) is not None
+        and candidate_truth(c) in targets
+    )
+    multi = [len(qssr.memory.types_of(r)) > 1 for r in qssr.memory_room_ids()]
+    out["rooms_multi_type"] = int(sum(multi))
     return out

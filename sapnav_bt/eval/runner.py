@@ -88,6 +88,10 @@ def run_episode(
             )
     stop_called = bool(env.stop_called)
     base = episode_result_from_env(env, episode, tree=name)
+    if base.success and nav is not None and nav.stopped_for_budget():
+        # a STOP issued because the step budget ran out is never a success (as in Habitat,
+        # where an episode that runs out of steps fails): the agent did not decide to stop
+        base = base.model_copy(update={"success": False, "spl": 0.0})
     cause = diag.failure_cause(base, nav)
     return base.model_copy(
         update={

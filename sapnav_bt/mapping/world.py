@@ -14,6 +14,7 @@ from collections.abc import Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
 from ..core.config import SapNavConfig
 from ..core.errors import PlanningError
@@ -107,6 +108,8 @@ class WorldModel:
         self._goal_memo: dict[Hashable, tuple[int, list[tuple[float, float]]]] = {}
         self._visited_frontiers: list[tuple[float, float]] = []
         self._unreachable_frontiers: set[int] = set()
+        self._unreachable_tight: set[int] = set()
+        self._tight: tuple[int, npt.NDArray[np.bool_]] | None = None
 
     def reset_goal(self) -> None:
         """Forget what belonged to the previous goal; keep the maps, candidates and rooms.
@@ -125,6 +128,7 @@ class WorldModel:
         self.plan_version += 1  # the step counter restarts: force a replan
         self._frontiers = None
         self._unreachable_frontiers.clear()
+        self._unreachable_tight.clear()
 
     def invalidate_frontiers(self) -> None:
         """Drop the cached frontier list (recomputed on the next :meth:`frontiers`)."""
@@ -140,9 +144,15 @@ class WorldModel:
         """Frontiers the planner could not reach for this goal (exploration skips them)."""
         return frozenset(self._unreachable_frontiers)
 
-    def mark_frontier_unreachable(self, frontier_id: int) -> None:
-        """Skip a frontier for the rest of the goal: the planner cannot reach it."""
-        self._unreachable_frontiers.add(frontier_id)
+    @property
+    def unreachable_frontiers_tight(self) -> frozenset[int]:
+        """Frontiers unreachable even without the safety margin (:meth:`tight_navigable`)."""
+        return frozenset(self._unreachable_tight)
+
+    def mark_frontier_unreachable(self, frontier_id: int, tight: bool = False) -> None:
+        """Skip a frontier for the rest of the goal: the planner cannot reach it (with the
+        safety margin, or, ``tight=True``, even without it)."""
+        (self._unreachable_tight if tight else self._unreachable_frontiers).add(frontier_id)
 
     # -- per-step updates --------------------------------------------------------------
     def update(self, obs: Observation) -> UpdateInfo:
@@ -223,18 +233,50 @@ class WorldModel:
         return pool[0]
 
     # -- motion ------------------------------------------------------------------------
-    def plan(self, start: Pose, goals: Sequence[tuple[float, float]], tolerance: float) -> Path:
-        """A path to the nearest reachable goal (``PlanningError`` when none)."""
+    def tight_navigable(self) -> npt.NDArray[np.bool_]:
+        """Known free space farther than the bare agent radius from every obstacle.
+
+        ``navigable`` keeps a safety margin beyond the radius (noisy depth makes obstacle
+        edges ragged), which closes gaps the body fits through (a 0.45 m gap between a bed
+        and a wardrobe for a 0.36 m-wide agent). This layer, without the margin, is what the
+        planner falls back to when nothing is reachable with it. Computed on demand over the
+        whole map (it is only needed in that fallback) and cached per map version.
+        """
+        if self._tight is not None and self._tight[0] == self.version:
+            return self._tight[1]
+        import cv2
+
+        m = self.maps
+        r = self.config.agent.radius / m.spec.resolution
+        k = math.ceil(r)
+        yy, xx = np.mgrid[-k : k + 1, -k : k + 1]
+        kernel = ((xx * xx + yy * yy) <= r * r + 1e-9).astype(np.uint8)
+        near = cv2.dilate(m["obstacle"].view(np.uint8), kernel).view(np.bool_)
+        tight: npt.NDArray[np.bool_] = (m["explored"] | m["free_seen"]) & ~near
+        self._tight = (self.version, tight)
+        return tight
+
+    def plan(
+        self,
+        start: Pose,
+        goals: Sequence[tuple[float, float]],
+        tolerance: float,
+        tight: bool = False,
+    ) -> Path:
+        """A path to the nearest reachable goal (``PlanningError`` when none).
+
+        ``tight=True`` plans on :meth:`tight_navigable` (no safety margin; not cached).
+        """
         m = self.maps
         path = self.planner.plan_to_any(
             m.spec,
-            m["navigable"],
+            self.tight_navigable() if tight else m["navigable"],
             m["explored"],
             m["obstacle"],
             (start.x, start.y),
             list(goals),
             goal_tolerance=tolerance,
-            map_version=self.plan_version,
+            map_version=None if tight else self.plan_version,
         )
         self.last_path = path
         return path
@@ -245,8 +287,11 @@ class WorldModel:
         goals: Sequence[tuple[float, float]],
         tolerance: float = 0.25,
         goal_key: Hashable | None = None,
+        tight: bool = False,
     ) -> Action | None:
         """One action along a path to the nearest goal, or ``None`` when within tolerance.
+
+        ``tight=True`` plans without the safety margin (:meth:`tight_navigable`).
 
         ``goal_key`` names the target ("frontier 3", "candidate 7"): while the key and the
         plan version stay the same, the goals of the first call are reused, so the planner's
@@ -268,7 +313,7 @@ class WorldModel:
         if self.controller.is_stuck():
             action = self.controller.recovery_action()
         else:
-            path = self.plan(pose, goals, tolerance)
+            path = self.plan(pose, goals, tolerance, tight=tight)
             if path.length_m <= tolerance or len(path.waypoints) < 2:
                 return None
             action = self.controller.next_action(pose, path)

@@ -84,11 +84,18 @@ class RoomTypeAnswer:
 
 @dataclass(frozen=True)
 class QueryVerdict:
-    """Whether a candidate satisfies a spatial constraint: ``ok`` is ``None`` while unknown."""
+    """Whether a candidate satisfies a spatial constraint: ``ok`` is ``None`` while unknown.
+
+    ``confidence`` is how sure a ``no`` is (the model's confidence in the room type it saw
+    instead, or in its region "no"); ``suspended`` marks a ``no`` too uncertain to blacklist
+    on (QSSR re-asks once the room's evidence changes).
+    """
 
     ok: bool | None
     reason: str
     room_id: int
+    confidence: float = 1.0
+    suspended: bool = False
 
 
 def _argmax(scores: Mapping[str, float]) -> str:
@@ -284,7 +291,8 @@ class SpatialQuery:
             return QueryVerdict(None, why, ans.room_id)
         ok = _norm(ans.room_type) == _norm(room_type)
         reason = f"room type {ans.room_type!r} ({ans.method}) {'=' if ok else '≠'} {room_type!r}"
-        return QueryVerdict(ok, reason, ans.room_id)
+        conf = float(ans.scores.get(ans.room_type, 1.0)) if not ok else 1.0
+        return QueryVerdict(ok, reason, ans.room_id, confidence=min(max(conf, 0.0), 1.0))
 
     def check_region(
         self,
@@ -340,7 +348,9 @@ class SpatialQuery:
             f"region {'matches' if ok else 'does not match'} {description!r} "
             f"(match={match.match}, confidence {match.confidence:.2f}, threshold {threshold:.2f})"
         )
-        return QueryVerdict(ok, reason, room_id)
+        # a "no" is as sure as the model's no; a weak "yes" below the threshold is an unsure no
+        conf = float(match.confidence) if not match.match else 1.0 - float(match.confidence)
+        return QueryVerdict(ok, reason, room_id, confidence=conf if not ok else 1.0)
 
     def reset(self) -> None:
         """Forget cached answers (a new episode)."""

@@ -23,7 +23,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy.typing as npt
 
@@ -127,6 +127,11 @@ class QSSR:
         self.decisions: dict[int, tuple[bool | None, str]] = {}
         self.classification_errors = 0
         self._investigated: set[int] = set()
+        # suspended candidate -> (room id, room version, room-record version) at suspension
+        self._suspended: dict[int, tuple[int, int, int]] = {}
+        self._suspensions: dict[int, int] = {}
+        self._overturned: set[int] = set()
+        self.stats: dict[str, int] = {"suspended": 0, "requeried": 0, "overturned": 0}
         self._frames: list[Observation] = []
         self._frame_index = 0
         self._snapshot_room: int | None = None
@@ -136,6 +141,9 @@ class QSSR:
         self.decisions.clear()
         self.query.reset()
         self._investigated.clear()
+        self._suspended.clear()
+        self._suspensions.clear()
+        self._overturned.clear()
         self._frames, self._frame_index, self._snapshot_room = [], 0, None
 
     # -- what the trees ask ------------------------------------------------------------
@@ -146,6 +154,31 @@ class QSSR:
     def room_type_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> RoomTypeAnswer:
         """``ĉ(o)`` of a footprint: its room, that room's types ``C_k`` and the chosen type."""
         return self.query.room_type_of(rows, cols)
+
+    def memory_room_ids(self) -> list[int]:
+        """The rooms S2 holds a record of (classified or snapshotted)."""
+        return [rec.room_id for rec in self.memory.records()]
+
+    def suspended(self, candidate_id: int) -> bool:
+        """Whether a candidate's uncertain spatial "no" waits for new evidence of its room."""
+        return candidate_id in self._suspended
+
+    def _room_evidence(self, room_id: int) -> tuple[int, int, int]:
+        try:
+            room_version = int(self.segmenter.room(room_id).version)
+        except KeyError:
+            room_version = -1
+        rec = self.memory.record(room_id).version if room_id in self.memory else -1
+        return (room_id, room_version, rec)
+
+    def _release_suspensions(self) -> None:
+        """Suspended candidates whose room changed (a new snapshot, a door that re-cut it,
+        growth) are queried again."""
+        for cid, at in list(self._suspended.items()):
+            if self._room_evidence(at[0]) != at:
+                del self._suspended[cid]
+                self.stats["requeried"] += 1
+                log.debug("candidate %d: room %d changed, spatial query again", cid, at[0])
 
     def investigated(self, candidate_id: int) -> bool:
         """Whether the agent already went to a candidate to learn its room."""
@@ -226,6 +259,8 @@ class QSSR:
             self.field.update(perception.encode_scene(obs), obs.depth, obs.pose)
         if self.variant.snapshots and self.pending is None:
             self.pending = self._due(obs.pose)
+        if self._suspended:
+            self._release_suspensions()
 
     def _due(self, pose: Pose) -> PendingSnapshot | None:
         upd = self.last_update
@@ -314,8 +349,37 @@ class QSSR:
         cols: npt.ArrayLike,
         perception: PerceptionPort,
     ) -> QueryVerdict:
-        """Does a candidate satisfy the goal's room (and region) constraint?"""
+        """Does a candidate satisfy the goal's room (and region) constraint?
+
+        The verdict is a belief that new evidence updates: a "no" less confident than
+        ``qssr.reject_min_confidence`` *suspends* the candidate (``suspended=True``) until its
+        room's evidence changes — a new snapshot, a door that re-cuts the room, the room
+        growing — when it is queried again; after ``qssr.max_suspensions`` suspensions the
+        next uncertain "no" is final. Without rooms (the S3-only ablation) there is no room
+        evidence to wait for, and every "no" is final.
+        """
         verdict = self._check(goal, candidate_id, rows, cols, perception)
+        qc = self.config.qssr
+        was_suspended = self._suspensions.get(candidate_id, 0) > 0
+        if (
+            verdict.ok is False
+            and self.variant.segmentation
+            and verdict.room_id >= 0
+            and verdict.confidence < qc.reject_min_confidence
+            and self._suspensions.get(candidate_id, 0) < qc.max_suspensions
+        ):
+            self._suspensions[candidate_id] = self._suspensions.get(candidate_id, 0) + 1
+            self._suspended[candidate_id] = self._room_evidence(verdict.room_id)
+            self.stats["suspended"] += 1
+            verdict = replace(
+                verdict,
+                suspended=True,
+                reason=f"suspended ({verdict.confidence:.2f} < "
+                f"{qc.reject_min_confidence:.2f}): {verdict.reason}",
+            )
+        elif verdict.ok is True and was_suspended and candidate_id not in self._overturned:
+            self._overturned.add(candidate_id)
+            self.stats["overturned"] += 1
         self.decisions[candidate_id] = (verdict.ok, verdict.reason)
         return verdict
 

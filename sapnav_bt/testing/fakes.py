@@ -251,6 +251,7 @@ class StepRequest:
     goals: tuple[XY, ...]
     tolerance: float
     goal_key: Hashable | None
+    tight: bool = False
 
 
 class FakeWorld:
@@ -296,6 +297,7 @@ class FakeWorld:
         self.approach_calls: list[tuple[int, float]] = []
         self.visited_frontiers: list[Frontier] = []
         self._unreachable: set[int] = set()
+        self._unreachable_tight: set[int] = set()
         self.updates: list[int] = []
         self.values: list[float] = []
         self.detection_calls: list[list[Detection]] = []
@@ -362,10 +364,15 @@ class FakeWorld:
         """Frontiers marked unreachable."""
         return frozenset(self._unreachable)
 
-    def mark_frontier_unreachable(self, frontier_id: int) -> None:
+    @property
+    def unreachable_frontiers_tight(self) -> frozenset[int]:
+        """Frontiers marked unreachable even without the safety margin."""
+        return frozenset(self._unreachable_tight)
+
+    def mark_frontier_unreachable(self, frontier_id: int, tight: bool = False) -> None:
         """Record an unreachable frontier (offered again unless the caller excludes it)."""
         self.calls.append("mark_frontier_unreachable")
-        self._unreachable.add(frontier_id)
+        (self._unreachable_tight if tight else self._unreachable).add(frontier_id)
 
     def step_toward(
         self,
@@ -373,10 +380,11 @@ class FakeWorld:
         goals: Sequence[tuple[float, float]],
         tolerance: float = 0.25,
         goal_key: Hashable | None = None,
+        tight: bool = False,
     ) -> Action | None:
         """The next scripted move (``None`` when the script is empty: arrived)."""
         self.calls.append("step_toward")
-        self.step_calls.append(StepRequest(pose, tuple(goals), tolerance, goal_key))
+        self.step_calls.append(StepRequest(pose, tuple(goals), tolerance, goal_key, tight))
         if not self.moves:
             return None
         item = self.moves.popleft()
@@ -686,6 +694,7 @@ class FakeQSSR:
         self.queries = tuple(queries)
         self.checks: list[int] = []
         self.room_type_calls: list[int] = []
+        self.suspended_ids: set[int] = set()
         self.snapshot_calls: list[tuple[int, int]] = []
         self.updates: list[tuple[int, int]] = []
         self.calls: list[str] = []
@@ -775,6 +784,10 @@ class FakeQSSR:
         return RoomTypeAnswer(
             room_id, room_type, frozenset({room_type}), {room_type: 1.0}, "single"
         )
+
+    def suspended(self, candidate_id: int) -> bool:
+        """Whether the candidate is in ``suspended_ids`` (set by a test)."""
+        return candidate_id in self.suspended_ids
 
     def investigated(self, candidate_id: int) -> bool:
         """Whether the agent already went to the candidate."""

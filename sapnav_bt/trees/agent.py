@@ -18,6 +18,7 @@ import py_trees
 from py_trees.behaviour import Behaviour
 
 from ..avv.service import AVV, vfov_of
+from ..behaviours.act import STEP_BUDGET_REASON
 from ..blackboard import TypedClient, clear_namespace, new_namespace
 from ..blackboard.ports import AVVPort, QSSRPort, WorldPort
 from ..core.config import SapNavConfig
@@ -208,6 +209,11 @@ class NavAgent:
     def start(self, episode: Episode, first: Observation, *, keep_world: bool = False) -> None:
         """Begin an episode (the runner's :class:`~sapnav_bt.core.env.Agent` protocol)."""
         self.reset(episode.instruction, first, keep_world=keep_world)
+
+    def stopped_for_budget(self) -> bool:
+        """Whether the episode's STOP came from the step budget (``StepBudget``), not from a
+        decision that the target was reached."""
+        return self.blackboard_value("stop_reason") == STEP_BUDGET_REASON
 
     def model_calls(self) -> dict[str, int]:
         """Model calls of this episode, by query type."""

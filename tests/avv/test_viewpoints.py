@@ -297,3 +297,35 @@ def test_motion_cost_extension_trades_visibility_for_path() -> None:
     assert b.path_costs[b.best_index] < a.path_costs[a.best_index]
     with pytest.raises(InputError):
         ext.select(maps, fr, fc, 0.8, (3.0, 0.0))
+
+
+def test_avv_breaks_ties_by_distance_to_the_agent_after_skipping_tried_points() -> None:
+    """docs/method.md: ``v*`` is the nearest of the best (not the first ring-major sample)."""
+    from dataclasses import replace
+
+    from sapnav_bt.avv.service import AVV
+    from sapnav_bt.core.config import SapNavConfig
+    from sapnav_bt.core.types import Intrinsics, Pose
+    from sapnav_bt.mapping.world import WorldModel
+    from sapnav_bt.testing import make_candidate, make_viewpoint_choice
+
+    cfg = SapNavConfig()
+    world = WorldModel(cfg, Intrinsics(), 0.88, (0.5, 5.0), Pose(x=0.0, y=0.0, yaw=0.0))
+    avv = AVV(cfg, world, 0.88, 0.8)
+    pts = np.array([[3.0, 0.0], [1.0, 0.0], [2.0, 0.0], [0.5, 2.0]])
+    vis = np.array([0.9, 0.9, 0.9, 0.5])
+    choice = replace(
+        make_viewpoint_choice((3.0, 0.0), (2.0, 2.0)),
+        points=pts,
+        visibility=vis,
+        objective=vis.copy(),
+        kept=np.ones(4, dtype=bool),
+        reasons=("",) * 4,
+    )
+    avv.selector.select = lambda *a, **k: choice  # type: ignore[method-assign]
+    cand = make_candidate(5, centre=(2.0, 2.0))
+    agent = Pose(x=0.0, y=0.0, yaw=0.0)
+    first = avv.choose_viewpoint(cand, agent)
+    assert first is not None and first.best == (1.0, 0.0)  # nearest of the three tied at 0.9
+    second = avv.choose_viewpoint(cand, agent)  # (1, 0) was tried: the next nearest tie
+    assert second is not None and second.best == (2.0, 0.0)

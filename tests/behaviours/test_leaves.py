@@ -172,12 +172,13 @@ def test_explore_skips_unreachable_frontier() -> None:
 def test_explore_fails_when_every_frontier_is_unreachable() -> None:
     world = FakeWorld(
         frontiers=[make_frontier(1, (5.0, 0.0)), make_frontier(2, (0.0, 5.0))],
-        moves=[PlanningError("walled off"), PlanningError("walled off")],
+        moves=[PlanningError("walled off")] * 4,  # with the margin, then without it
     )
     with _h(Explore(), world) as h:
         assert h.tick() == Status.FAILURE and h.action is None
         assert h.get("frontier") is None
     assert world.unreachable_frontiers == frozenset({1, 2})
+    assert world.unreachable_frontiers_tight == frozenset({1, 2})
 
 
 def test_detect_candidate_picks_best_non_blacklisted_and_sticks() -> None:

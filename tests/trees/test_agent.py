@@ -134,3 +134,32 @@ def test_keep_world_resets_each_service_through_its_public_reset_goal() -> None:
         assert not world.unreachable_frontiers and not qssr.investigated(9) and not avv.logs
         agent.reset("find the sofa", obs)  # a new episode: new services
         assert agent.world is not world
+
+
+def _stop_at_target(tree: Behaviour) -> tuple[bool, str]:
+    """Run a one-step episode that starts on a view point of the target with ``tree``."""
+    from sapnav_bt.core.types import Granularity, Pose
+    from sapnav_bt.eval.runner import run_episode
+    from sapnav_bt.sim.env import SimEnv
+    from sapnav_bt.sim.episodes import generate_episodes
+    from sapnav_bt.sim.generator import generate_house
+
+    cfg = SapNavConfig.from_dict({"camera": {"width": 64, "height": 48}, "agent": {"max_steps": 1}})
+    (ep,) = generate_episodes(generate_house(7), 1, seed=7, config=cfg, levels=[Granularity.SCENE])
+    x, y = ep.view_points[0]
+    ep = ep.model_copy(update={"start": Pose(x=x, y=y, yaw=0.0), "max_steps": 1})
+    env = SimEnv(cfg)
+    agent = NavAgent(
+        "one-step", make_sim_suite("perfect"), env.intrinsics, cfg, tree_factory=lambda g: tree
+    )
+    with agent:
+        r = run_episode(env, agent, ep)
+    return r.success, str(r.failure_cause)
+
+
+def test_a_stop_forced_by_the_step_budget_is_never_a_success() -> None:
+    from sapnav_bt.behaviours.act import GiveUp, StepBudget
+
+    assert _stop_at_target(GiveUp()) == (True, "success")  # a decided STOP there succeeds
+    ok, cause = _stop_at_target(StepBudget())
+    assert not ok and cause in ("step_budget", "never_saw_target")

@@ -18,7 +18,8 @@ subtrees:
       name: GoToCandidate
       memory: false
       children:
-        - leaf: {type: DetectCandidate, params: {min_score: 0.0}}
+        # VLFM's own threshold for its open-vocabulary detector (0.4), from the config
+        - leaf: {type: DetectCandidate, params: {min_score: {config: baselines.vlfm_min_detection_score}}}
         - leaf: {type: Approach, params: {key: candidate}}
 root:
   sequence:
