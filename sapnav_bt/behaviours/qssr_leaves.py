@@ -94,6 +94,10 @@ class SpatialQuery(SapNavBehaviour):
 class GoToCandidateRoom(SapNavBehaviour):
     """Walk toward a candidate whose room is not known yet, so QSSR can learn it.
 
+    The goal is a navigable point within 1.5 m of the candidate, inside the candidate's
+    segmented room when that room exists (so the agent enters it and its first-entry snapshot
+    fires), else any such point.
+
     RUNNING while walking; FAILURE when there is no such candidate or on arrival (QSSR then
     marks the candidate investigated, so SpatialQuery decides next time).
     """
@@ -112,6 +116,10 @@ class GoToCandidateRoom(SapNavBehaviour):
             return Status.FAILURE
         obs = self.observation
         goals = world.approach_points(cand, 1.5)
+        # end inside the candidate's room when its room is known but not yet typed: arriving
+        # beside an object is not entering its room, and the first-entry snapshot needs entry
+        inside = self.qssr.points_in_room(goals, self.qssr.room_of(cand.rows, cand.cols))
+        goals = inside or goals
         done = not goals
         action = None
         if not done:

@@ -166,6 +166,16 @@ class QSSRPort(Protocol):
         """Whether an unsure spatial "no" waits for new evidence of the candidate's room."""
         ...
 
+    def room_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> int:
+        """The segmented room holding a footprint (−1: none yet)."""
+        ...
+
+    def points_in_room(
+        self, points: Sequence[tuple[float, float]], room_id: int
+    ) -> list[tuple[float, float]]:
+        """The points that lie in a segmented room."""
+        ...
+
     def investigated(self, candidate_id: int) -> bool:
         """Whether the agent already went to the candidate to learn its room."""
         ...

@@ -155,6 +155,25 @@ class QSSR:
         """``ĉ(o)`` of a footprint: its room, that room's types ``C_k`` and the chosen type."""
         return self.query.room_type_of(rows, cols)
 
+    def room_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> int:
+        """The segmented room holding a footprint (−1: none yet)."""
+        return self.query.room_of(rows, cols) if self.variant.segmentation else -1
+
+    def points_in_room(
+        self, points: Sequence[tuple[float, float]], room_id: int
+    ) -> list[tuple[float, float]]:
+        """The points that lie in segmented room ``room_id``."""
+        if room_id < 0 or not points:
+            return []
+        spec = self.world.maps.spec
+        layer = self.segmenter.room_layer
+        out = []
+        for x, y in points:
+            r, c = spec.cell_of(x, y)
+            if 0 <= r < spec.rows and 0 <= c < spec.cols and int(layer[r, c]) == room_id:
+                out.append((x, y))
+        return out
+
     def memory_room_ids(self) -> list[int]:
         """The rooms S2 holds a record of (classified or snapshotted)."""
         return [rec.room_id for rec in self.memory.records()]

@@ -695,6 +695,8 @@ class FakeQSSR:
         self.checks: list[int] = []
         self.room_type_calls: list[int] = []
         self.suspended_ids: set[int] = set()
+        self.candidate_room = -1
+        self.room_points: dict[int, list[tuple[float, float]]] = {}
         self.snapshot_calls: list[tuple[int, int]] = []
         self.updates: list[tuple[int, int]] = []
         self.calls: list[str] = []
@@ -788,6 +790,17 @@ class FakeQSSR:
     def suspended(self, candidate_id: int) -> bool:
         """Whether the candidate is in ``suspended_ids`` (set by a test)."""
         return candidate_id in self.suspended_ids
+
+    def room_of(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> int:
+        """``candidate_room`` (set by a test; −1 by default)."""
+        return self.candidate_room
+
+    def points_in_room(
+        self, points: Sequence[tuple[float, float]], room_id: int
+    ) -> list[tuple[float, float]]:
+        """The points a test listed in ``room_points`` for that room."""
+        inside = set(self.room_points.get(room_id, ()))
+        return [p for p in points if p in inside]
 
     def investigated(self, candidate_id: int) -> bool:
         """Whether the agent already went to the candidate."""

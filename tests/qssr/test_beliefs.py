@@ -94,3 +94,35 @@ def test_detect_candidate_skips_suspended_candidates() -> None:
     qssr.suspended_ids.add(1)
     with LeafHarness(DetectCandidate(), goal=GOAL, world=world, qssr=qssr) as h:
         assert h.tick() == Status.SUCCESS and h.get("candidate") == 2
+
+
+def test_go_to_candidate_room_ends_inside_the_candidates_room() -> None:
+    from sapnav_bt.behaviours.qssr_leaves import GoToCandidateRoom
+    from sapnav_bt.core import Action
+    from sapnav_bt.testing import wall_observation
+
+    world = FakeWorld(make_candidate(7), moves=[Action.MOVE_FORWARD])
+    world.set_approach(7, [(1.0, 0.0), (2.5, 0.0)])
+    qssr = FakeQSSR()
+    qssr.candidate_room, qssr.room_points = 4, {4: [(2.5, 0.0)]}
+    with LeafHarness(
+        GoToCandidateRoom(),
+        pending_query=7,
+        world=world,
+        qssr=qssr,
+        observation=wall_observation(2.0),
+    ) as h:
+        assert h.tick() == Status.RUNNING and h.action == Action.MOVE_FORWARD
+    assert world.step_calls[-1].goals == ((2.5, 0.0),)
+    # a room not segmented yet: any point near the candidate
+    qssr.candidate_room = -1
+    world.script_moves(Action.MOVE_FORWARD)
+    with LeafHarness(
+        GoToCandidateRoom(),
+        pending_query=7,
+        world=world,
+        qssr=qssr,
+        observation=wall_observation(2.0),
+    ) as h:
+        h.tick()
+    assert world.step_calls[-1].goals == ((1.0, 0.0), (2.5, 0.0))
