@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import math
 import sys
 from collections.abc import Sequence
@@ -401,6 +402,7 @@ def cmd_tree_show(args: argparse.Namespace) -> int:
     else:
         try:
             graph = py_trees.display.dot_tree(root)
+            graph.set_name(_dot_id(root.name))  # py_trees names every graph "pastafarianism"
         except ImportError as exc:
             raise SapNavError(f"--format {fmt} needs pydot (pip install pydot): {exc}") from exc
         if fmt == "dot":
@@ -442,9 +444,22 @@ def cmd_tree_schema(args: argparse.Namespace) -> int:
     return 0
 
 
+def _dot_id(name: str) -> str:
+    """A DOT graph id from a tree's name (``sapnav[region]`` → ``sapnav_region``)."""
+    out = "".join(c if c.isalnum() else "_" for c in name).strip("_")
+    return out or "tree"
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``sapnav`` command."""
-    p = argparse.ArgumentParser(prog="sapnav", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(
+        prog="sapnav",
+        description="sapnav-bt: hierarchical open-vocabulary object navigation (SAP-Nav) as "
+        "behaviour trees, with an embedded simulator.",
+    )
+    from ._version import __version__
+
+    p.add_argument("--version", action="version", version=f"sapnav-bt {__version__}")
     p.add_argument("-v", "--verbose", action="count", default=0, help="more logging")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -564,6 +579,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SapNavError as exc:
         print(f"sapnav: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped to a reader that closed it (`| head`): stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+    except KeyboardInterrupt:
+        print("sapnav: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

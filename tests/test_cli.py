@@ -117,3 +117,31 @@ def test_run_a_tree_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
     path = str(shipped_tree_file("sapnav"))
     assert main(["run", "--tree", path, "--house", "0", "--config", str(cfg)]) == 0
     assert "success:" in capsys.readouterr().out
+
+
+def test_version_and_a_dot_graph_named_after_the_tree(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0 and capsys.readouterr().out.startswith("sapnav-bt ")
+    assert main(["tree", "show", "sapnav", "--granularity", "room", "--format", "dot"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("digraph sapnav_room {") and "pastafarianism" not in out
+
+
+def test_output_to_a_closed_pipe_exits_quietly(monkeypatch: pytest.MonkeyPatch) -> None:
+    """`sapnav ... | head -1`: the reader is gone before the output is written."""
+    import io
+    import os
+
+    r, w = os.pipe()
+    os.close(r)  # nobody reads: every write raises BrokenPipeError
+    out = io.TextIOWrapper(os.fdopen(w, "wb", buffering=0), write_through=True)
+    monkeypatch.setattr("sys.stdout", out)
+    try:
+        assert main(["tree", "show", "sapnav"]) == 0
+    finally:
+        monkeypatch.undo()
+        try:
+            out.close()
+        except OSError:
+            pass

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import email.utils
 import http.client
+import ipaddress
 import json
 import logging
 import os
@@ -29,6 +30,7 @@ import random
 import re
 import time
 import urllib.error
+import urllib.parse
 import urllib.request
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -84,6 +86,9 @@ class OpenAIConfig(BaseModel):
     with the schema spelled out in the prompt (for servers without guided decoding)."""
     max_response_bytes: int = Field(1_000_000, ge=1024)
     """Replies larger than this are refused (a runaway or hostile server)."""
+    allow_insecure_http: bool = False
+    """Send the API key over plain ``http://`` to a host that is not this machine. Off by
+    default: anyone on the path would read the key. Loopback hosts are always allowed."""
 
     @field_validator("base_url")
     @classmethod
@@ -173,6 +178,45 @@ def _content_text(content: Any) -> str:
     raise TypeError(f"message content is {type(content).__name__}, not text")
 
 
+class _RedirectRefusedError(Exception):
+    """A server answered with a redirect; the client does not follow redirects."""
+
+
+class _RefuseRedirects(urllib.request.HTTPRedirectHandler):
+    """Refuse every redirect: a chat-completions endpoint has no reason to redirect a POST,
+    and following one could hand the request (and its key) to another host."""
+
+    def redirect_request(
+        self,
+        req: urllib.request.Request,
+        fp: Any,
+        code: int,
+        msg: str,
+        headers: Any,
+        newurl: str,
+    ) -> urllib.request.Request | None:
+        target = urllib.parse.urlsplit(newurl)
+        raise _RedirectRefusedError(
+            f"HTTP {code} redirect to {target.scheme}://{target.netloc} refused (the client "
+            "never follows redirects, so the API key is never sent elsewhere); point base_url "
+            "at the final address"
+        )
+
+
+def _safe_for_credentials(url: str) -> bool:
+    """``https://``, or plain ``http://`` to this machine (loopback)."""
+    parts = urllib.parse.urlsplit(url)
+    if parts.scheme == "https":
+        return True
+    host = (parts.hostname or "").lower()
+    if host == "localhost" or host.endswith(".localhost") or host == "::1":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
 class ChatClient:
     """POSTs chat completions and returns validated JSON answers (see the module docstring)."""
 
@@ -199,7 +243,8 @@ class ChatClient:
         self._rng = rng if rng is not None else random.Random()
         self._sleep = sleep
         # The default handlers stay (environment proxies included): a remote API may need one.
-        self._opener = urllib.request.build_opener()
+        # Redirects are refused: the key must never follow one to another host.
+        self._opener = urllib.request.build_opener(_RefuseRedirects())
 
     def __repr__(self) -> str:
         return f"ChatClient(url={self.config.chat_url!r}, model={self.config.model!r})"
@@ -225,12 +270,20 @@ class ChatClient:
         req.add_header("Accept", "application/json")
         key = self._api_key()
         if key:
-            req.add_header("Authorization", f"Bearer {key}")
+            if not self.config.allow_insecure_http and not _safe_for_credentials(url):
+                raise ModelServerError(
+                    f"{url}: refusing to send the API key over plain http:// to a host that is "
+                    "not this machine (use https://, or set allow_insecure_http: true)"
+                )
+            # never forwarded to a redirect target, should a redirect ever be followed
+            req.add_unredirected_header("Authorization", f"Bearer {key}")
         del key
         limit = self.config.max_response_bytes
         try:
             with self._opener.open(req, timeout=self.config.timeout_s) as resp:
                 raw = resp.read(limit + 1)
+        except _RedirectRefusedError as exc:
+            raise ModelServerError(f"{url}: {exc}") from None
         except urllib.error.HTTPError as exc:
             detail = self._error_detail(exc)
             status = exc.code
