@@ -14,6 +14,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from .errors import ConfigError, format_pydantic_error
+from .loading import parse_yaml, read_text
 from .types import Intrinsics
 
 
@@ -256,14 +257,7 @@ class SapNavConfig(_Section):
     def from_yaml(cls, path: str | Path) -> SapNavConfig:
         """Load from a YAML file (``yaml.safe_load``); missing keys keep their defaults."""
         p = Path(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise ConfigError(f"{p}: cannot read config file: {exc.strerror}") from exc
-        try:
-            data = yaml.safe_load(text)
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"{p}: not valid YAML: {exc}") from exc
+        data = parse_yaml(read_text(p, ConfigError), str(p), ConfigError)
         if data is None:
             data = {}
         if not isinstance(data, dict):

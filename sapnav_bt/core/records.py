@@ -6,7 +6,6 @@ and ``line N`` (JSONL) or ``<key>.N`` (JSON) for the record that is wrong.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any, TypeVar
@@ -14,6 +13,7 @@ from typing import Any, TypeVar
 from pydantic import BaseModel, ValidationError
 
 from .errors import FileFormatError, first_error_field, format_pydantic_error
+from .loading import parse_json, read_text
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -29,26 +29,17 @@ def read_records(
     ``check_header`` may inspect a JSON file's top-level mapping (format, version) and raise.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise error(f"cannot read: {exc.strerror}", path=str(p)) from exc
+    text = read_text(p, error)
     suffix = p.suffix.lower()
     if suffix == ".jsonl":
         records: list[tuple[str, Any]] = []
         for i, line in enumerate(text.splitlines(), start=1):
             if not line.strip():
                 continue
-            try:
-                records.append((f"line {i}", json.loads(line)))
-            except json.JSONDecodeError as exc:
-                raise error(f"line {i}: not valid JSON: {exc}", path=str(p)) from exc
+            records.append((f"line {i}", parse_json(line, f"{p}, line {i}", error)))
         return records
     if suffix == ".json":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise error(f"not valid JSON: {exc}", path=str(p)) from exc
+        data = parse_json(text, str(p), error)
         if isinstance(data, dict):
             if check_header is not None:
                 check_header(data)

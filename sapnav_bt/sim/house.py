@@ -29,6 +29,7 @@ from pydantic import (
 )
 
 from ..core.errors import HouseFileError, first_error_field, format_pydantic_error
+from ..core.loading import load_structured
 from ..core.vocabulary import load_vocabulary
 
 Rect = tuple[float, float, float, float]
@@ -439,21 +440,9 @@ def house_from_dict(data: Any, source: str = "<dict>") -> House:
 
 
 def load_house(path: str | Path) -> House:
-    """Read a house file (``.yaml``/``.yml`` or ``.json``)."""
+    """Read a house file (``.yaml``/``.yml`` or ``.json``; bounded: ``core/loading.py``)."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise HouseFileError(f"cannot read: {exc.strerror}", path=str(p)) from exc
-    try:
-        if p.suffix.lower() == ".json":
-            data = json.loads(text)
-        elif p.suffix.lower() in (".yaml", ".yml"):
-            data = yaml.safe_load(text)
-        else:
-            raise HouseFileError("unknown extension; use .yaml, .yml or .json", path=str(p))
-    except (json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise HouseFileError(f"not valid {p.suffix[1:].upper()}: {exc}", path=str(p)) from exc
+    data = load_structured(p, HouseFileError)
     return house_from_dict(data, source=str(p))
 
 

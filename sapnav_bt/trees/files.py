@@ -22,13 +22,13 @@ from pathlib import Path
 from typing import Any
 
 import py_trees
-import yaml
 from py_trees.behaviour import Behaviour
 from pydantic import TypeAdapter, ValidationError
 
 from ..avv.service import AVVVariant
 from ..core.config import SapNavConfig
 from ..core.errors import TreeError
+from ..core.loading import parse_yaml, read_text
 from ..core.types import Granularity
 from ..qssr.service import QSSRVariant
 from .builders import ServiceSpec, Slots, TreeRegistry, register_tree
@@ -59,22 +59,13 @@ def load_tree_file(path: str | Path) -> TreeFile:
     (``root.selector.children[3].leaf.params.min_scor``) and the valid choices.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise TreeFileError(f"cannot read tree file: {exc.strerror}", path=str(p)) from exc
+    text = read_text(p, TreeFileError)
     return loads_tree_file(text, source=str(p))
 
 
 def loads_tree_file(text: str, source: str = "<tree file>") -> TreeFile:
     """Like :func:`load_tree_file` for YAML text (``source`` names it in errors)."""
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise TreeFileError(f"YAML syntax error: {where}{problem}", path=source) from None
+    data = parse_yaml(text, source, TreeFileError)
     tree_file = resolve_extends(parse_tree_file(data, source), source)
     check_tree_file(tree_file, source)
     return tree_file
@@ -106,12 +97,7 @@ def resolve_extends(tree_file: TreeFile, source: str, _seen: tuple[str, ...] = (
     key = str(base_path.resolve())
     if key in _seen:
         raise TreeFileError(f"extends cycle through {base_path}", path=source, field="extends")
-    try:
-        base_data = yaml.safe_load(base_path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise TreeFileError(
-            f"extends: cannot read {base_path}: {exc}", path=source, field="extends"
-        ) from None
+    base_data = parse_yaml(read_text(base_path, TreeFileError), str(base_path), TreeFileError)
     base = resolve_extends(
         parse_tree_file(base_data, str(base_path)), str(base_path), (*_seen, key)
     )

@@ -36,7 +36,7 @@ def test_config_yaml_round_trip(tmp_path: Path) -> None:
         ("camera:\n  width: -3\n", "camera.width"),
         ("camera:\n  min_depth: 6\n", "max_depth"),
         ("- 1\n- 2\n", "mapping"),
-        ("camera: [unclosed\n", "not valid YAML"),
+        ("camera: [unclosed\n", "YAML syntax error: line 2"),
         ("agent:\n  radius: .nan\n", "agent.radius"),
     ],
 )

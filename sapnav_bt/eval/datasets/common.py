@@ -20,7 +20,6 @@ paths named inside dataset files inside the dataset root.
 from __future__ import annotations
 
 import gzip
-import json
 import logging
 import math
 import zlib
@@ -30,6 +29,7 @@ from pathlib import Path, PurePosixPath, PureWindowsPath
 from typing import Any
 
 from ...core.errors import EpisodeFileError
+from ...core.loading import MAX_BYTES, decode_text, parse_json
 from ...core.types import wrap_angle
 
 log = logging.getLogger(__name__)
@@ -111,15 +111,16 @@ def read_json_gz(path: str | Path) -> Any:
     p = Path(path)
     try:
         with gzip.open(p, "rb") as fh:
-            raw = fh.read()
+            raw = fh.read(MAX_BYTES + 1)  # a gzip bomb stops here
+        if len(raw) > MAX_BYTES:
+            raise EpisodeFileError(
+                f"decompresses to more than the {MAX_BYTES}-byte limit; refused", path=str(p)
+            )
     except FileNotFoundError as exc:
         raise EpisodeFileError("file not found", path=str(p)) from exc
     except (OSError, EOFError, zlib.error) as exc:
         raise EpisodeFileError(f"not a readable gzip file ({exc})", path=str(p)) from exc
-    try:
-        return json.loads(raw.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise EpisodeFileError(f"not valid JSON ({exc})", path=str(p)) from exc
+    return parse_json(decode_text(raw, str(p), EpisodeFileError), str(p), EpisodeFileError)
 
 
 def check_relative(name: str, *, path: str | Path, field: str) -> PurePosixPath:
