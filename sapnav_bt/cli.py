@@ -26,6 +26,7 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from .core.errors import SapNavError
 
@@ -203,12 +204,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     """Run one episode of a tree in the embedded simulator and print its metrics."""
     from .core.config import SapNavConfig
     from .core.types import Granularity, HouseRef, Pose
-    from .eval.runner import run_episode
     from .perception.parser import RuleBasedParser
-    from .perception.sim.factory import make_sim_suite
     from .sim.env import SimEnv
     from .sim.episodes import episode_for_goal, generate_episodes
-    from .trees.agent import NavAgent
     from .trees.builders import tree_names
 
     if args.tree.endswith((".yaml", ".yml")):
@@ -222,6 +220,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
     if getattr(args, "mission", None):
         return _run_missions(args, cfg)
+    replay = _replay_episode(args, cfg)
+    if replay is not None:
+        cfg, episode = replay
+        env = SimEnv(cfg)
+        return _run_one(args, cfg, env, episode)
+    if getattr(args, "episodes", None) or getattr(args, "suite", None):
+        raise SapNavError("--episodes / --suite select an episode only with --episode-id ID")
     house, seed, path = _load_house(args.house)
     ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
     if args.instruction:
@@ -251,6 +256,45 @@ def cmd_run(args: argparse.Namespace) -> int:
             )
         episode = episodes[0]
     env = SimEnv(cfg, house_loader=lambda _ref: house)
+    return _run_one(args, cfg, env, episode)
+
+
+def _replay_episode(args: argparse.Namespace, cfg: Any) -> tuple[Any, Any] | None:
+    """``--episode-id`` with ``--episodes FILE`` or ``--suite NAME``: that episode, and the
+    config it ran with (a suite's camera and budget), so the run repeats the bench record."""
+    eid = getattr(args, "episode_id", None)
+    if eid is None:
+        return None
+    if bool(args.episodes) == bool(args.suite):
+        raise SapNavError("--episode-id needs exactly one of --episodes FILE or --suite NAME")
+    if args.suite:
+        from .eval.suites import get_suite, suite_episodes
+
+        suite = get_suite(args.suite)
+        episodes = suite_episodes(suite, None, cfg)  # as `sapnav bench --suite` makes them
+        cfg = suite.config(cfg)
+        where = f"suite {args.suite!r}"
+    else:
+        from .eval.suites import episodes_from_file
+
+        episodes = episodes_from_file(args.episodes)
+        where = str(args.episodes)
+    by_id = {e.episode_id: e for e in episodes}
+    if eid not in by_id:
+        import difflib
+
+        near = difflib.get_close_matches(eid, list(by_id), n=5, cutoff=0.5)
+        hint = f"; did you mean {', '.join(near)}?" if near else f" ({len(by_id)} episodes)"
+        raise SapNavError(f"--episode-id: no episode {eid!r} in {where}{hint}")
+    return cfg, by_id[eid]
+
+
+def _run_one(args: argparse.Namespace, cfg: Any, env: Any, episode: Any) -> int:
+    """Run ``episode`` with the chosen tree, print its metrics, record / draw it if asked."""
+    from .eval.runner import run_episode
+    from .perception.sim.factory import make_sim_suite
+    from .trees.agent import NavAgent
+
     suite = make_sim_suite(args.profile)
     agent = NavAgent(args.tree, suite, env.intrinsics, cfg, env.camera_height, env.depth_range)
     recorder = None
@@ -525,6 +569,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--mission",
         default=None,
         help="mission file (.json / .jsonl): run each multi-goal mission, print SeqSR@1..5",
+    )
+    r.add_argument(
+        "--episode-id",
+        default=None,
+        help="replay one episode of --episodes FILE or --suite NAME (as a bench record did)",
+    )
+    r.add_argument("--episodes", default=None, help="episode file for --episode-id")
+    r.add_argument(
+        "--suite", default=None, help="built-in suite for --episode-id (its camera and budget)"
     )
     r.set_defaults(func=cmd_run)
 

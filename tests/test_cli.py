@@ -145,3 +145,23 @@ def test_output_to_a_closed_pipe_exits_quietly(monkeypatch: pytest.MonkeyPatch) 
             out.close()
         except OSError:
             pass
+
+
+def test_replay_one_episode_of_a_suite_repeats_its_bench_record(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    out = tmp_path / "bench"
+    assert (
+        main(["bench", "--suite", "smoke", "--variants", "vlfm", "--out", str(out), "--quiet"]) == 0
+    )
+    record = json.loads((out / "results.jsonl").read_text().splitlines()[0])
+    capsys.readouterr()
+    eid = record["episode_id"]
+    assert main(["run", "--suite", "smoke", "--episode-id", eid, "--tree", "vlfm"]) == 0
+    text = capsys.readouterr().out
+    assert f"episode {eid}:" in text
+    assert f"success: {record['success']}" in text and f"steps: {record['steps']} " in text
+    assert main(["run", "--suite", "smoke", "--episode-id", eid[:-1] + "9x"]) == 2
+    assert "did you mean" in capsys.readouterr().err
