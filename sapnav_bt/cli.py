@@ -111,6 +111,13 @@ def cmd_sim_show(args: argparse.Namespace) -> int:
     from .sim.topdown import draw_topdown, render_views, save_png
 
     house, _, _ = _load_house(args.house)
+    if args.list:
+        from .sim.describe import describe_house
+
+        print(describe_house(house))
+        return 0
+    if args.out is None:
+        raise SapNavError("sim show: give --out DIR for the pictures (or --list)")
     cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
     raster = rasterize(house, cfg.sim.resolution)
     if args.pose is not None:
@@ -519,8 +526,9 @@ def build_parser() -> argparse.ArgumentParser:
     s = sim.add_parser("show", help="plan and first-person views of a house")
     s.add_argument("house", help="house file (.yaml/.json) or a generator seed")
     s.add_argument("--pose", type=_parse_pose, default=None, help="x,y,yaw (metres, radians)")
-    s.add_argument("--out", required=True, help="output folder")
+    s.add_argument("--out", default=None, help="output folder")
     s.add_argument("--config", default=None, help="SapNavConfig YAML (camera settings)")
+    s.add_argument("--list", action="store_true", help="print the rooms and objects (no pictures)")
     s.set_defaults(func=cmd_sim_show)
 
     ep = sub.add_parser("episodes", help="episode files").add_subparsers(

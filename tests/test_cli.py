@@ -165,3 +165,19 @@ def test_replay_one_episode_of_a_suite_repeats_its_bench_record(
     assert f"success: {record['success']}" in text and f"steps: {record['steps']} " in text
     assert main(["run", "--suite", "smoke", "--episode-id", eid[:-1] + "9x"]) == 2
     assert "did you mean" in capsys.readouterr().err
+
+
+def test_sim_show_list_and_unsatisfiable_instructions_say_what_the_house_has(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["sim", "show", "4", "--list"]) == 0
+    listing = capsys.readouterr().out
+    assert listing.startswith("house-4: 12 rooms") and "bottle" in listing and "m²)" in listing
+    assert main(["run", "--house", "4", "--instruction", "find the piano"]) == 2
+    err = capsys.readouterr().err
+    assert "it has no 'piano'; it has" in err and "bottle ×3" in err and "--list" in err
+    args = ["run", "--house", "4", "--instruction", "find the red bottle in my bedroom"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "red bottle in the dining room" in err
+    assert main(["sim", "show", "4"]) == 2  # neither --out nor --list

@@ -559,10 +559,7 @@ def episode_for_goal(
     ids = matching_targets(house, goal, region)
     targets = scene.reachable(ids)
     if not targets:
-        raise ValueError(
-            f"nothing in {house.name} satisfies {instruction!r} "
-            f"({len(ids)} matching objects, none with a view point)"
-        )
+        raise ValueError(_unsatisfiable(house, instruction, goal, len(ids)))
     rng = np.random.default_rng(seed)
     if start is None:
         found = _start_pose(scene, targets, rng, p_other_room=0.85)
@@ -593,4 +590,25 @@ def episode_for_goal(
         success_distance=cfg.agent.success_distance,
         seed=seed,
         info=info,
+    )
+
+
+def _unsatisfiable(house: House, instruction: str, goal: Goal, n_matching: int) -> str:
+    """Why nothing in ``house`` fits ``instruction``, in plain words, with what it has."""
+    from .describe import category_summary, where_category_is
+
+    head = f"nothing in {house.name} satisfies {instruction!r}"
+    see = f"(`sapnav sim show {house.seed if house.seed is not None else house.name} --list` "
+    see += "lists every room and object)"
+    if n_matching:
+        return (
+            f"{head}: {n_matching} object(s) fit it, but none has a view point — a navigable "
+            "spot within 1 m of the object from which the camera sees it, where a STOP would "
+            f"count as a success (it may stand out of reach or out of sight) {see}"
+        )
+    if not house.objects_of(goal.category):
+        return f"{head}: it has no {goal.category!r}; it has {category_summary(house)} {see}"
+    return (
+        f"{head}: its {goal.category} objects are not where the instruction says — "
+        f"{where_category_is(house, goal.category)} {see}"
     )
