@@ -22,9 +22,9 @@ import sys
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..core.config import SapNavConfig
 from ..core.errors import SapNavError
@@ -81,12 +81,63 @@ def check_variants(variants: Sequence[str]) -> list[str]:
     return list(dict.fromkeys(variants))
 
 
-def read_results(path: str | Path) -> tuple[list[dict[str, Any]], int]:
-    """The readable records of a ``results.jsonl`` and how many lines were unreadable.
+class BenchRecord(BaseModel):
+    """One line of ``results.jsonl``, validated strictly on resume (a hand-edited or foreign
+    record — ``"success": "yes"``, an SPL of 7, a missing field — is dropped and rerun)."""
 
-    A line that is not a JSON object with ``variant`` and ``episode_id`` (typically the
-    truncated last line of a killed run) is skipped; a repeated ``(variant, episode_id)`` keeps
-    its first record.
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+    schema_: str = Field(alias="schema")
+    variant: str = Field(min_length=1)
+    profile: str = Field(min_length=1)
+    suite: str
+    episode_id: str = Field(min_length=1)
+    granularity: Literal["scene", "room", "region", "instance"]
+    instruction: str
+    tree: str
+    success: bool
+    spl: float = Field(ge=0.0, le=1.0)
+    soft_spl: float = Field(ge=0.0, le=1.0)
+    distance_to_goal: float | None  # None: unreachable (JSON has no infinity)
+    geodesic_distance: float = Field(ge=0.0)
+    path_length: float = Field(ge=0.0)
+    steps: int = Field(ge=0)
+    stop_called: bool
+    failure_cause: str | None
+    error: str | None
+    model_calls: dict[str, int]
+    diagnostics: dict[str, Any]
+    wall_time_s: float = Field(ge=0.0)
+
+
+def record_problem(rec: Mapping[str, Any]) -> str | None:
+    """Why a record does not fit the record schema (``None`` when it does)."""
+    from .executors import RECORD_SCHEMA
+    from .report import FAILURE_CAUSES
+
+    try:
+        BenchRecord.model_validate_json(json.dumps(rec))
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        where = ".".join(str(x) for x in err.get("loc", ())) or "record"
+        return f"{where}: {err.get('msg', 'invalid')}"
+    if rec.get("schema") != RECORD_SCHEMA:
+        return f"schema: {rec.get('schema')!r} is not {RECORD_SCHEMA!r}"
+    cause = rec.get("failure_cause")
+    if cause is not None and cause not in FAILURE_CAUSES:
+        return f"failure_cause: unknown {cause!r}"
+    if rec.get("success") and rec.get("failure_cause") not in (None, "success"):
+        return "success is true but failure_cause is not 'success'"
+    return None
+
+
+def read_results(path: str | Path) -> tuple[list[dict[str, Any]], int]:
+    """The valid records of a ``results.jsonl`` and how many lines were dropped.
+
+    A line that is not JSON (typically the truncated last line of a killed run) or not a
+    record of the record schema (:class:`BenchRecord`: strict types, metric ranges, known
+    failure causes) is dropped with a warning naming the line; a repeated
+    ``(variant, episode_id)`` keeps its first record.
     """
     p = Path(path)
     if not p.is_file():
@@ -94,16 +145,20 @@ def read_results(path: str | Path) -> tuple[list[dict[str, Any]], int]:
     records: list[dict[str, Any]] = []
     seen: set[tuple[str, str]] = set()
     bad = 0
+    lineno = 0
     with p.open("r", encoding="utf-8", errors="replace") as fh:
         for line in fh:
             if not line.strip():
                 continue
+            lineno += 1
             try:
                 rec = json.loads(line)
             except json.JSONDecodeError:
                 bad += 1
                 continue
-            if not isinstance(rec, dict) or "variant" not in rec or "episode_id" not in rec:
+            problem = record_problem(rec) if isinstance(rec, dict) else "not a JSON object"
+            if problem is not None:
+                log.warning("%s, line %d: off-schema record dropped (%s)", p, lineno, problem)
                 bad += 1
                 continue
             key = (str(rec["variant"]), str(rec["episode_id"]))
@@ -112,6 +167,66 @@ def read_results(path: str | Path) -> tuple[list[dict[str, Any]], int]:
             seen.add(key)
             records.append(rec)
     return records, bad
+
+
+FINGERPRINT_FILE = "fingerprint.json"
+
+
+def _digest(data: str) -> str:
+    import hashlib
+
+    return hashlib.sha256(data.encode("utf-8")).hexdigest()[:16]
+
+
+def run_fingerprint(
+    episodes: Sequence[Episode],
+    variants: Sequence[str],
+    profile: str,
+    config: SapNavConfig,
+    suite: str,
+) -> dict[str, Any]:
+    """What a results folder's records depend on: the episodes (a hash of every episode), the
+    config (a hash), the variants, the perception profile, the suite label and the package
+    version. Resuming into a folder with another fingerprint is refused."""
+    from .._version import __version__
+
+    eps = json.dumps([e.model_dump(mode="json") for e in episodes], sort_keys=True)
+    return {
+        "episodes": _digest(eps),
+        "n_episodes": len(episodes),
+        "config": _digest(config.model_dump_json()),
+        "variants": sorted(variants),
+        "profile": profile,
+        "suite": suite,
+        "package_version": __version__,
+    }
+
+
+def _check_fingerprint(out: Path, fingerprint: dict[str, Any], resume: bool) -> None:
+    path = out / FINGERPRINT_FILE
+    if resume and path.is_file():
+        try:
+            old = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, json.JSONDecodeError) as exc:
+            raise SapNavError(f"{path}: unreadable fingerprint ({exc}); use another --out") from exc
+        diff = [
+            f"{k}: {old.get(k)!r} there, {v!r} now"
+            for k, v in fingerprint.items()
+            if old.get(k) != v
+        ]
+        if diff:
+            raise SapNavError(
+                f"--resume into {out}: its results were made by another run ("
+                + "; ".join(diff)
+                + "); use another --out, or the same episodes, config, variants and profile"
+            )
+    elif resume and (out / RESULTS_FILE).is_file():
+        log.warning(
+            "%s has no %s (an older run): cannot check what it was made with", out, path.name
+        )
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(fingerprint, indent=1) + "\n", encoding="utf-8")
+    os.replace(tmp, path)
 
 
 class _ResultsWriter:
@@ -178,6 +293,8 @@ def run_bench(
     out.mkdir(parents=True, exist_ok=True)
     results_path = out / RESULTS_FILE
 
+    fingerprint = run_fingerprint(episodes, variants, profile, cfg, suite)
+    _check_fingerprint(out, fingerprint, resume)
     existing: list[dict[str, Any]] = []
     if resume:
         existing, bad = read_results(results_path)

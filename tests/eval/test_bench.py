@@ -245,3 +245,36 @@ def test_ray_executor_matches_local(tmp_path: Path, subset: list[Episode]) -> No
     r_ray, _ = read_results(res.results_path)
     r_loc, _ = read_results(local.results_path)
     assert _comparable(r_ray) == _comparable(r_loc)
+
+
+def test_resume_drops_off_schema_records_and_reruns_them(
+    tmp_path: Path, subset: list[Episode]
+) -> None:
+    out = tmp_path / "tampered"
+    run_bench(subset[:2], ["vlfm"], "realistic", out, config=CFG, quiet=True, plots=False)
+    lines = (out / "results.jsonl").read_text().splitlines()
+    first, second = json.loads(lines[0]), json.loads(lines[1])
+    forged = {"variant": "vlfm", "episode_id": first["episode_id"], "success": "yes", "spl": 7}
+    (out / "results.jsonl").write_text(json.dumps(forged) + "\n" + json.dumps(second) + "\n")
+    res = run_bench(
+        subset[:2], ["vlfm"], "realistic", out, config=CFG, quiet=True, plots=False, resume=True
+    )
+    assert res.ran == 1 and res.skipped == 1  # the forged record was rerun
+    after = [json.loads(x) for x in (out / "results.jsonl").read_text().splitlines()]
+    assert {r["episode_id"] for r in after} == {first["episode_id"], second["episode_id"]}
+    assert all(isinstance(r["success"], bool) and 0 <= r["spl"] <= 1 for r in after)
+    assert _comparable(after) == _comparable([first, second])
+
+
+def test_resume_into_a_folder_of_another_run_is_refused(
+    tmp_path: Path, subset: list[Episode]
+) -> None:
+    out = tmp_path / "other"
+    run_bench(subset[:1], ["vlfm"], "realistic", out, config=CFG, quiet=True, plots=False)
+    longer = [e.model_copy(update={"max_steps": 30}) for e in subset[:1]]
+    with pytest.raises(SapNavError, match=r"made by another run \(episodes: .* there"):
+        run_bench(longer, ["vlfm"], "realistic", out, config=CFG, quiet=True, resume=True)
+    with pytest.raises(SapNavError, match=r"variants: \['vlfm'\] there, \['sapnav', 'vlfm'\]"):
+        run_bench(
+            subset[:1], ["vlfm", "sapnav"], "realistic", out, config=CFG, quiet=True, resume=True
+        )
