@@ -635,6 +635,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     level = logging.WARNING - 10 * min(args.verbose, 2)
     logging.basicConfig(level=level, format="%(levelname)s %(name)s: %(message)s")
+    import signal
+    import threading
+
+    def _terminate(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt  # unwinds like Ctrl-C: files closed, workers ended
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _terminate)
     try:
         return int(args.func(args))
     except SapNavError as exc:
@@ -645,7 +653,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(devnull, sys.stdout.fileno())
         return 0
     except KeyboardInterrupt:
-        print("sapnav: interrupted", file=sys.stderr)
+        hint = ""
+        if getattr(args, "command", None) == "bench":
+            hint = (
+                f"; the records written so far are kept in {args.out}: rerun the same "
+                "command with --resume to finish"
+            )
+        print(f"sapnav: interrupted{hint}", file=sys.stderr)
         return 130
 
 

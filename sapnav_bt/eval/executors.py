@@ -13,6 +13,7 @@ record does not depend on the executor, the worker count or which other tasks a 
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import math
 import multiprocessing
@@ -211,6 +212,36 @@ def limit_threads() -> None:
         torch.set_num_threads(1)
 
 
+def _watch_parent(parent: int) -> None:
+    """Exit this worker as soon as its parent is gone (killed, even with SIGKILL)."""
+    while True:
+        time.sleep(0.5)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def _end_workers(pids: Any) -> None:
+    """SIGTERM every worker that reported its pid (an interrupted bench stops them now)."""
+    import signal
+
+    while not pids.empty():
+        pid = int(pids.get())
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.kill(pid, signal.SIGTERM)
+
+
+def init_worker(pids: Any = None) -> None:
+    """Pool initializer: one native thread per worker, a watchdog that ends the worker when
+    the bench process dies, and the worker's pid reported to the parent (so an interrupted
+    bench can end its workers at once instead of leaving them running)."""
+    import threading
+
+    limit_threads()
+    threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
+    if pids is not None:
+        pids.put(os.getpid())
+
+
 class LocalExecutor:
     """Runs tasks in-process (``workers=1``) or in a ``spawn`` process pool (``workers>1``).
 
@@ -245,11 +276,18 @@ class LocalExecutor:
         ctx = multiprocessing.get_context("spawn")
         added = [k for k in THREAD_ENV if k not in os.environ]
         os.environ.update({k: "1" for k in added})  # inherited by the spawned workers
+        pids = ctx.SimpleQueue()
+        pool = ProcessPoolExecutor(
+            max_workers=self.workers, mp_context=ctx, initializer=init_worker, initargs=(pids,)
+        )
         try:
-            with ProcessPoolExecutor(
-                max_workers=self.workers, mp_context=ctx, initializer=limit_threads
-            ) as pool:
-                yield from self._run_pool(pool, fn, tasks, on_error)
+            yield from self._run_pool(pool, fn, tasks, on_error)
+        except BaseException:  # Ctrl-C, SIGTERM (raised as KeyboardInterrupt), a closed loop
+            _end_workers(pids)  # running episodes stop now, not when they end
+            pool.shutdown(wait=True, cancel_futures=True)  # a broken pool starts no new worker
+            raise
+        else:
+            pool.shutdown(wait=True)
         finally:
             for k in added:
                 os.environ.pop(k, None)
