@@ -411,6 +411,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
     print()
     for p in written:
         print(f"wrote {p}")
+    if result.ran and result.errors == result.ran:
+        print(
+            f"sapnav: error: every one of the {result.ran} task(s) run ended in an error "
+            f"(see the 'error' field of {result.results_path})",
+            file=sys.stderr,
+        )
+        return 1
     return 0
 
 

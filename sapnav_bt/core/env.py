@@ -91,3 +91,7 @@ class Agent(Protocol):
     def model_calls(self) -> dict[str, int]:
         """Model calls so far in this episode, by query type."""
         ...
+
+    def model_errors(self) -> dict[str, int]:
+        """Model calls of this episode that failed (answered by a default), by query type."""
+        ...

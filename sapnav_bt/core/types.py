@@ -287,6 +287,7 @@ FailureCause = Literal[
     "stopped_away_from_target",
     "step_budget",
     "stuck",
+    "model_unavailable",
     "error",
 ]
 
@@ -309,6 +310,11 @@ class EpisodeResult(_Frozen):
     failure_cause: FailureCause | None = None
     error: str | None = None
     model_calls: dict[str, int] = Field(default_factory=dict)
+    model_errors: dict[str, int] = Field(
+        default_factory=dict,
+        description="per query type, the calls that failed and were answered by the leaves' "
+        "default (server down, circuit open, malformed after re-asks)",
+    )
     diagnostics: dict[str, Any] = Field(default_factory=dict)
     wall_time_s: float = 0.0
 

@@ -106,6 +106,7 @@ class BenchRecord(BaseModel):
     failure_cause: str | None
     error: str | None
     model_calls: dict[str, int]
+    model_errors: dict[str, int] = Field(default_factory=dict)
     diagnostics: dict[str, Any]
     wall_time_s: float = Field(ge=0.0)
 

@@ -129,6 +129,10 @@ def summarize_group(records: Sequence[Mapping[str, Any]], *, seed: int = 0) -> d
     for r in records:
         cause = r.get("failure_cause") or "unknown"
         causes[cause] = causes.get(cause, 0) + 1
+    model_errors: dict[str, int] = {}
+    for r in records:
+        for k, v in (r.get("model_errors") or {}).items():
+            model_errors[k] = model_errors.get(k, 0) + int(v)
     return {
         "episodes": n,
         "SR": _mean(sr),
@@ -140,6 +144,8 @@ def summarize_group(records: Sequence[Mapping[str, Any]], *, seed: int = 0) -> d
         "model_calls_per_episode": _mean(calls),
         "model_calls_by_kind": {k: v / n for k, v in sorted(by_kind.items())} if n else {},
         "errors": causes.get("error", 0),
+        "model_errors": dict(sorted(model_errors.items())),
+        "episodes_with_model_errors": sum(1 for r in records if r.get("model_errors")),
         "failure_causes": causes,
         "qssr": _qssr(records),
         "avv": _avv(records),
@@ -241,7 +247,14 @@ def render_markdown(summary: Mapping[str, Any]) -> str:
     out += ["## SPL", "", metric_table(summary, "SPL"), ""]
     out += ["## Cost (all levels)", ""]
     out += _table(
-        ["variant", "episodes", "mean steps", "model calls / episode", "errors"],
+        [
+            "variant",
+            "episodes",
+            "mean steps",
+            "model calls / episode",
+            "errors",
+            "episodes with model errors",
+        ],
         [
             [
                 v,
@@ -249,6 +262,12 @@ def render_markdown(summary: Mapping[str, Any]) -> str:
                 _num(r["mean_steps"], ".1f"),
                 _num(r["model_calls_per_episode"], ".1f"),
                 str(r["errors"]),
+                str(r.get("episodes_with_model_errors", 0))
+                + (
+                    f" ({', '.join(f'{k} {n}' for k, n in r['model_errors'].items())})"
+                    if r.get("model_errors")
+                    else ""
+                ),
             ]
             for v, r in allrows.items()
         ],

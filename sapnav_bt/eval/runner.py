@@ -72,6 +72,7 @@ def run_episode(
                 failure_cause="error",
                 error=msg,
                 model_calls=agent.model_calls(),
+                model_errors=agent.model_errors(),
                 wall_time_s=time.perf_counter() - t0,
             )
         except Exception:  # the environment itself is broken
@@ -93,11 +94,17 @@ def run_episode(
         # where an episode that runs out of steps fails): the agent did not decide to stop
         base = base.model_copy(update={"success": False, "spl": 0.0})
     cause = diag.failure_cause(base, nav)
+    errors = agent.model_errors()
+    if errors and cause not in ("success", "error"):
+        # the decisions rested on defaulted answers: a benchmark against a dead server must
+        # not read as a worse method
+        cause = "model_unavailable"
     return base.model_copy(
         update={
             "failure_cause": cause,
             "stop_called": stop_called,
             "model_calls": agent.model_calls(),
+            "model_errors": errors,
             "diagnostics": diag.summary(nav, getattr(env, "raster", None)),
             "wall_time_s": time.perf_counter() - t0,
         }

@@ -50,6 +50,10 @@ class OracleAgent:
         """No models: no calls."""
         return {}
 
+    def model_errors(self) -> dict[str, int]:
+        """No models: no failed calls."""
+        return {}
+
     def reset(self, episode: Episode) -> None:
         """Forget the previous plan; stop comfortably inside the success radius."""
         self.stop_distance = min(self.stop_distance, episode.success_distance * 0.6)
@@ -146,6 +150,10 @@ class RandomAgent:
 
     def model_calls(self) -> dict[str, int]:
         """No models: no calls."""
+        return {}
+
+    def model_errors(self) -> dict[str, int]:
+        """No models: no failed calls."""
         return {}
 
     def reset(self, episode: Episode) -> None:

@@ -208,6 +208,10 @@ class CallStats(BaseModel):
         """Calls per query type (model calls, excluding cache hits)."""
         return {k: v.calls for k, v in self.queries.items() if v.calls}
 
+    def errors(self) -> dict[str, int]:
+        """Failed calls per query type (the caller fell back to its documented default)."""
+        return {k: v.errors for k, v in self.queries.items() if v.errors}
+
     def total_calls(self) -> int:
         """All model calls."""
         return sum(v.calls for v in self.queries.values())

@@ -220,6 +220,11 @@ class NavAgent:
         stats = getattr(self.perception, "stats", None)
         return dict(stats.calls()) if stats is not None else {}
 
+    def model_errors(self) -> dict[str, int]:
+        """Failed model calls of this episode (the leaves used their default), by query."""
+        stats = getattr(self.perception, "stats", None)
+        return dict(stats.errors()) if stats is not None else {}
+
     def act(self, observation: Observation) -> Action:
         """One tick: write the observation, tick the tree, read back exactly one action."""
         if self.tree is None or self.root is None or self._bb is None:

@@ -409,6 +409,9 @@ def test_runner_drives_the_adapter() -> None:
         def model_calls(self) -> dict[str, int]:
             return {}
 
+        def model_errors(self) -> dict[str, int]:
+            return {}
+
     fake = FakeHabitat(trajectory(), [2.0, 1.8, 1.8, 0.2, 0.2])
     result = run_episode(HabitatEnv(config(), env=fake), Scripted(), episode("7"))
     assert result.error is None

@@ -91,7 +91,7 @@ def test_opens_after_threshold_and_stops_sending(
     server.push(*_fail_500(3 * 2))  # 3 queries × (1 + max_retries) attempts
     caplog.set_level(logging.WARNING)
     for _ in range(3):
-        with pytest.raises(ModelServerError, match="failed after 2 attempt"):
+        with pytest.raises(ModelServerError, match=r"failed within its deadline_s=.*\(2 attempt"):
             _ask(client)
     assert len(server.requests) == 6
     assert breaker.state is BreakerState.OPEN and breaker.openings == 1
@@ -138,7 +138,7 @@ def test_half_open_trial_failure_reopens(server: Any) -> None:
         _ask(client)
     assert breaker.state is BreakerState.OPEN
     time.sleep(0.08)
-    with pytest.raises(ModelServerError, match="failed after"):
+    with pytest.raises(ModelServerError, match="failed within its deadline"):
         _ask(client)  # the trial is sent and fails
     assert breaker.state is BreakerState.OPEN and breaker.openings == 2
     with pytest.raises(CircuitOpenError):

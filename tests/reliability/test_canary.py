@@ -131,6 +131,9 @@ def test_canary_key_never_leaks(
         agent.close()
     assert result.steps > 0
     assert _EchoAuth500.hits > 0, "the VLM queries must have reached the hostile server"
+    # a dead server is visible in the record, never a quieter "worse method"
+    assert result.model_errors and sum(result.model_errors.values()) >= 1, result.model_errors
+    assert result.success or result.failure_cause == "model_unavailable", result.failure_cause
 
     # the parser too, and the bare exception strings
     errors: list[str] = []

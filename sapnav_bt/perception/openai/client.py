@@ -68,6 +68,10 @@ class OpenAIConfig(BaseModel):
     """Environment variable read at request time; unset or empty → no Authorization header."""
     timeout_s: float = Field(30.0, gt=0.0)
     """Socket timeout of one HTTP attempt (connect and each read)."""
+    deadline_s: float = Field(120.0, gt=0.0)
+    """Wall-clock limit of one query, everything included: connect, every read, every retry
+    and backoff, every schema re-ask. A server that trickles bytes or hangs cannot hold a
+    query longer than this."""
     max_retries: int = Field(4, ge=0)
     """Retries of transport faults (429, 5xx, timeouts, refused / reset connections)."""
     backoff_initial_s: float = Field(0.5, ge=0.0)
@@ -241,6 +245,7 @@ class ChatClient:
             self.breaker = CircuitBreaker(config.chat_url)
         self.on_usage = on_usage
         self._rng = rng if rng is not None else random.Random()
+        self._deadline: float | None = None
         self._sleep = sleep
         # The default handlers stay (environment proxies included): a remote API may need one.
         # Redirects are refused: the key must never follow one to another host.
@@ -261,6 +266,19 @@ class ChatClient:
             text = text.replace(key, "***")
         return text
 
+    def _remaining(self) -> float:
+        """Seconds left of this query's deadline (``deadline_s`` when no query is running)."""
+        if self._deadline is None:
+            return self.config.deadline_s
+        return self._deadline - time.monotonic()
+
+    def _check_deadline(self, query: str = "") -> None:
+        if self._remaining() <= 0.0:
+            raise ModelServerError(
+                f"{self.config.chat_url}: query {query!r} gave up after its deadline_s="
+                f"{self.config.deadline_s:g} s (connect, reads, retries and re-asks together)"
+            )
+
     # -- one HTTP attempt -----------------------------------------------------------------
     def _post(self, body: bytes) -> dict[str, Any]:
         """One POST: the decoded envelope, or ``_RetryableError`` / ``ModelServerError``."""
@@ -279,9 +297,20 @@ class ChatClient:
             req.add_unredirected_header("Authorization", f"Bearer {key}")
         del key
         limit = self.config.max_response_bytes
+        timeout = max(0.05, min(self.config.timeout_s, self._remaining()))
         try:
-            with self._opener.open(req, timeout=self.config.timeout_s) as resp:
-                raw = resp.read(limit + 1)
+            with self._opener.open(req, timeout=timeout) as resp:
+                chunks: list[bytes] = []
+                got = 0
+                while got <= limit:  # chunk by chunk, so a trickle cannot outlast the deadline
+                    chunk = resp.read1(65536)
+                    if not chunk:
+                        break
+                    chunks.append(chunk)
+                    got += len(chunk)
+                    if self._remaining() <= 0.0:
+                        raise TimeoutError(f"deadline_s={self.config.deadline_s:g} s reached")
+                raw = b"".join(chunks)
         except _RedirectRefusedError as exc:
             raise ModelServerError(f"{url}: {exc}") from None
         except urllib.error.HTTPError as exc:
@@ -355,6 +384,9 @@ class ChatClient:
         last = ""
         self.breaker.before_request()  # CircuitOpenError: the endpoint is not contacted
         for attempt in range(attempts):
+            if self._remaining() <= 0.0:
+                last = last or "no time left"
+                break
             try:
                 envelope = self._post(body)
                 self.breaker.record_success()
@@ -367,6 +399,9 @@ class ChatClient:
                 if attempt + 1 >= attempts:
                     break
                 delay = self._backoff(attempt, fault.retry_after)
+                if delay >= self._remaining():
+                    last += f" (no retry: the {self.config.deadline_s:g} s deadline is near)"
+                    break
                 log.warning(
                     "%s: query %r attempt %d/%d failed (%s); retrying in %.2f s",
                     self.config.chat_url,
@@ -382,8 +417,8 @@ class ChatClient:
                 raise
         self.breaker.record_failure()
         raise ModelServerError(
-            f"{self.config.chat_url}: query {query!r} failed after {attempts} attempt(s); "
-            f"last failure: {last}"
+            f"{self.config.chat_url}: query {query!r} failed within its deadline_s="
+            f"{self.config.deadline_s:g} s ({attempts} attempt(s) allowed); last failure: {last}"
         )
 
     # -- reply parsing --------------------------------------------------------------------
@@ -446,11 +481,14 @@ class ChatClient:
         Raises ``ModelServerError`` when the server cannot be reached, refuses the request, or
         keeps answering off-schema.
         """
+        self._deadline = time.monotonic() + self.config.deadline_s
         convo = list(messages)
         total = Usage()
         tries = self.config.max_schema_retries + 1
         problem = ""
         for attempt in range(tries):
+            if attempt:
+                self._check_deadline(query)
             payload = {
                 "model": self.config.model,
                 "messages": convo,
