@@ -224,7 +224,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise SapNavError(
             f"--tree: unknown tree {args.tree!r}; choose from {', '.join(tree_names())}"
         )
-    cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
+    cfg = _with_perception_flags(
+        SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig(), args
+    )
     if getattr(args, "mission", None):
         return _run_missions(args, cfg)
     replay = _replay_episode(args, cfg)
@@ -266,6 +268,38 @@ def cmd_run(args: argparse.Namespace) -> int:
     return _run_one(args, cfg, env, episode)
 
 
+def _with_perception_flags(cfg: Any, args: argparse.Namespace) -> Any:
+    """The config with ``--perception``, ``--vlm-url`` and ``--vlm-model`` applied, checked
+    now (a bad endpoint setting fails before any episode runs)."""
+    from .core.config import PerceptionConfig
+
+    backend = getattr(args, "perception", None) or cfg.perception.backend
+    openai = dict(cfg.perception.openai)
+    if getattr(args, "vlm_url", None):
+        openai["base_url"] = args.vlm_url
+    if getattr(args, "vlm_model", None):
+        openai["model"] = args.vlm_model
+    flags = bool(getattr(args, "vlm_url", None) or getattr(args, "vlm_model", None))
+    if flags and backend != "openai":
+        raise SapNavError("--vlm-url / --vlm-model need --perception openai")
+    cfg = cfg.model_copy(update={"perception": PerceptionConfig(backend=backend, openai=openai)})
+    if backend == "openai":
+        from pydantic import ValidationError
+
+        from .perception.openai import OpenAIConfig
+
+        try:
+            OpenAIConfig.model_validate(openai)
+        except ValidationError as exc:
+            from .core.errors import format_pydantic_error
+
+            raise SapNavError(
+                f"perception.openai (config or --vlm-url / --vlm-model): "
+                f"{format_pydantic_error(exc)}"
+            ) from None
+    return cfg
+
+
 def _replay_episode(args: argparse.Namespace, cfg: Any) -> tuple[Any, Any] | None:
     """``--episode-id`` with ``--episodes FILE`` or ``--suite NAME``: that episode, and the
     config it ran with (a suite's camera and budget), so the run repeats the bench record."""
@@ -299,10 +333,10 @@ def _replay_episode(args: argparse.Namespace, cfg: Any) -> tuple[Any, Any] | Non
 def _run_one(args: argparse.Namespace, cfg: Any, env: Any, episode: Any) -> int:
     """Run ``episode`` with the chosen tree, print its metrics, record / draw it if asked."""
     from .eval.runner import run_episode
-    from .perception.sim.factory import make_sim_suite
+    from .perception.factory import make_perception
     from .trees.agent import NavAgent
 
-    suite = make_sim_suite(args.profile)
+    suite = make_perception(cfg, args.profile)
     agent = NavAgent(args.tree, suite, env.intrinsics, cfg, env.camera_height, env.depth_range)
     recorder = None
     if args.record:
@@ -368,7 +402,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if not variants:
         raise SapNavError("--variants: give at least one tree variant (or --paper-tables)")
     variants = check_variants(variants)
-    base = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
+    base = _with_perception_flags(
+        SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig(), args
+    )
     out = Path(args.out)
     if args.suite is not None:
         suite = get_suite(args.suite)
@@ -508,6 +544,19 @@ def _dot_id(name: str) -> str:
     return out or "tree"
 
 
+def _perception_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--perception",
+        choices=["sim", "openai"],
+        default=None,
+        help="perception backend (default: the config's, else sim); openai sends the VLM "
+        "queries and the parser to --vlm-url (the key from the variable named by "
+        "perception.openai.api_key_env, OPENAI_API_KEY by default)",
+    )
+    p.add_argument("--vlm-url", default=None, help="OpenAI-compatible endpoint root (…/v1)")
+    p.add_argument("--vlm-model", default=None, help="model name as the server knows it")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``sapnav`` command."""
     p = argparse.ArgumentParser(
@@ -591,6 +640,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="replay one episode of --episodes FILE or --suite NAME (as a bench record did)",
     )
     r.add_argument("--episodes", default=None, help="episode file for --episode-id")
+    _perception_flags(r)
     r.add_argument(
         "--suite", default=None, help="built-in suite for --episode-id (its camera and budget)"
     )
@@ -617,6 +667,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--paper-tables", action="store_true", help="also run and print the paper's tables"
     )
     b.add_argument("--quiet", action="store_true", help="no progress bar")
+    _perception_flags(b)
     b.set_defaults(func=cmd_bench)
     t = sub.add_parser("tree", help="behaviour trees: list, show, file schema").add_subparsers(
         dest="tree_command", required=True

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import pytest
@@ -141,10 +142,8 @@ def test_output_to_a_closed_pipe_exits_quietly(monkeypatch: pytest.MonkeyPatch) 
         assert main(["tree", "show", "sapnav"]) == 0
     finally:
         monkeypatch.undo()
-        try:
+        with contextlib.suppress(OSError):
             out.close()
-        except OSError:
-            pass
 
 
 def test_replay_one_episode_of_a_suite_repeats_its_bench_record(

@@ -8,7 +8,7 @@ their own sub-models here so that one YAML file configures a whole run.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
@@ -242,6 +242,24 @@ class BaselinesConfig(_Section):
     )
 
 
+class PerceptionConfig(_Section):
+    """Which perception backend a run uses (``sapnav run`` / ``sapnav bench``).
+
+    ``sim``: the simulated models (profile from ``--profile``). ``openai``: the VLM queries
+    (room classification, region VQA, sufficiency, verification) and the instruction parser
+    go to an OpenAI-compatible endpoint described by ``openai`` (the fields of
+    ``sapnav_bt.perception.openai.OpenAIConfig``, validated when the run starts); detection,
+    the scene encoder and the value map's image–text scorer stay simulated, since the
+    embedded simulator has no pixels a real detector was trained on. Real detectors and
+    encoders (the ``hf`` extra) are wired in Python (docs/real-models.md).
+    """
+
+    backend: Literal["sim", "openai"] = "sim"
+    openai: dict[str, Any] = Field(
+        default_factory=dict, description="OpenAIConfig fields (base_url, model, api_key_env…)"
+    )
+
+
 class SapNavConfig(_Section):
     """All settings of a run."""
 
@@ -252,6 +270,7 @@ class SapNavConfig(_Section):
     qssr: QSSRConfig = QSSRConfig()
     avv: AVVConfig = AVVConfig()
     baselines: BaselinesConfig = BaselinesConfig()
+    perception: PerceptionConfig = PerceptionConfig()
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> SapNavConfig:

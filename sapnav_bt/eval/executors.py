@@ -30,7 +30,7 @@ from typing import Any, Protocol, TypeVar
 from ..core.config import SapNavConfig
 from ..core.errors import SapNavError
 from ..core.types import Episode, EpisodeResult
-from ..perception.sim.factory import make_sim_suite
+from ..perception.factory import make_perception
 from ..sim.env import SimEnv
 from ..trees.agent import NavAgent
 from .runner import run_episode
@@ -148,7 +148,7 @@ def run_task(task: BenchTask) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         env = _env_for(task.config, task.episode)
-        suite = make_sim_suite(task.profile)
+        suite = make_perception(task.config, task.profile)
         agent = NavAgent(
             task.variant,
             suite,

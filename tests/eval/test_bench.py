@@ -164,7 +164,6 @@ def test_resume_after_kill(tmp_path: Path, subset: list[Episode]) -> None:
 def test_worker_failure_becomes_error_record(
     tmp_path: Path, subset: list[Episode], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    real = make_sim_suite
     bad_id = subset[1].episode_id
 
     def broken(profile: str) -> Any:
@@ -172,11 +171,11 @@ def test_worker_failure_becomes_error_record(
 
     calls = {"n": 0}
 
-    def flaky(profile: str) -> Any:
+    def flaky(config: Any, profile: str) -> Any:
         calls["n"] += 1
-        return broken(profile) if calls["n"] == 2 else real(profile)
+        return broken(profile) if calls["n"] == 2 else make_sim_suite(profile)
 
-    monkeypatch.setattr("sapnav_bt.eval.executors.make_sim_suite", flaky)
+    monkeypatch.setattr("sapnav_bt.eval.executors.make_perception", flaky)
     res = run_bench(
         subset[:3], ["vlfm"], "realistic", tmp_path, config=CFG, quiet=True, plots=False
     )
