@@ -26,7 +26,7 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from .core.errors import SapNavError
 
@@ -37,9 +37,11 @@ def _parse_pose(text: str) -> tuple[float, float, float]:
     try:
         parts = [float(p) for p in text.split(",")]
     except ValueError as exc:
-        raise argparse.ArgumentTypeError(f"--pose expects x,y,yaw (numbers), got {text!r}") from exc
+        raise argparse.ArgumentTypeError(f"expected x,y,yaw (numbers), got {text!r}") from exc
     if len(parts) not in (2, 3) or not all(math.isfinite(p) for p in parts):
-        raise argparse.ArgumentTypeError(f"--pose expects x,y[,yaw] (finite), got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"expected x,y[,yaw] (2 or 3 finite numbers), got {text!r}"
+        )
     return (parts[0], parts[1], parts[2] if len(parts) == 3 else 0.0)
 
 
@@ -544,6 +546,56 @@ def _dot_id(name: str) -> str:
     return out or "tree"
 
 
+MAX_INSTRUCTION_CHARS = 2000
+
+
+def _clip(text: str, n: int = 80) -> str:
+    """A short excerpt of user text for messages."""
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
+def _seed(text: str) -> int:
+    """A non-negative integer seed (numpy's generators refuse negative ones)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {_clip(text)!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"a seed is >= 0, got {value}")
+    return value
+
+
+def _instruction(text: str) -> str:
+    """A non-empty instruction of bounded length."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("the instruction is empty")
+    if len(text) > MAX_INSTRUCTION_CHARS:
+        raise argparse.ArgumentTypeError(
+            f"{len(text)} characters, more than {MAX_INSTRUCTION_CHARS}: {_clip(text)!r}"
+        )
+    return text
+
+
+def _out_dir(text: str) -> str:
+    """An output folder: not an existing file."""
+    p = Path(text)
+    if p.exists() and not p.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} exists and is a file, not a folder")
+    return text
+
+
+def _file_with(suffixes: tuple[str, ...]) -> Any:
+    def check(text: str) -> str:
+        p = Path(text)
+        if p.suffix.lower() not in suffixes:
+            raise argparse.ArgumentTypeError(f"{text}: the file name must end in {suffixes[0]}")
+        if p.is_dir():
+            raise argparse.ArgumentTypeError(f"{text} is a folder; give a file name")
+        return text
+
+    return check
+
+
 def _perception_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--perception",
@@ -557,9 +609,17 @@ def _perception_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vlm-model", default=None, help="model name as the server knows it")
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (``sapnav run: error: argument --seed: ...``), exit 2;
+    ``--help`` still shows the usage."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``sapnav`` command."""
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="sapnav",
         description="sapnav-bt: hierarchical open-vocabulary object navigation (SAP-Nav) as "
         "behaviour trees, with an embedded simulator.",
@@ -568,21 +628,22 @@ def build_parser() -> argparse.ArgumentParser:
 
     p.add_argument("--version", action="version", version=f"sapnav-bt {__version__}")
     p.add_argument("-v", "--verbose", action="count", default=0, help="more logging")
+    p.add_argument("--debug", action="store_true", help="show tracebacks of unexpected errors")
     sub = p.add_subparsers(dest="command", required=True)
 
     sim = sub.add_parser("sim", help="the embedded simulator").add_subparsers(
         dest="sim_command", required=True
     )
     g = sim.add_parser("gen", help="generate a house file and its top-down plan")
-    g.add_argument("--seed", type=int, required=True)
-    g.add_argument("--out", required=True, help="output folder")
+    g.add_argument("--seed", type=_seed, required=True)
+    g.add_argument("--out", type=_out_dir, required=True, help="output folder")
     g.add_argument("--format", choices=["yaml", "json"], default="yaml")
     g.set_defaults(func=cmd_sim_gen)
 
     s = sim.add_parser("show", help="plan and first-person views of a house")
     s.add_argument("house", help="house file (.yaml/.json) or a generator seed")
     s.add_argument("--pose", type=_parse_pose, default=None, help="x,y,yaw (metres, radians)")
-    s.add_argument("--out", default=None, help="output folder")
+    s.add_argument("--out", type=_out_dir, default=None, help="output folder")
     s.add_argument("--config", default=None, help="SapNavConfig YAML (camera settings)")
     s.add_argument("--list", action="store_true", help="print the rooms and objects (no pictures)")
     s.set_defaults(func=cmd_sim_show)
@@ -595,7 +656,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--houses", nargs="+", required=True, help="seeds, seed ranges (0-9) or house files"
     )
     eg.add_argument("--per-level", type=int, default=5)
-    eg.add_argument("--seed", type=int, default=0, help="seed of the episode sampler")
+    eg.add_argument("--seed", type=_seed, default=0, help="seed of the episode sampler")
     eg.add_argument("--out", required=True, help="output file (.json or .jsonl)")
     eg.add_argument("--quiet", action="store_true", help="no progress bar")
     eg.set_defaults(func=cmd_episodes_gen)
@@ -608,7 +669,9 @@ def build_parser() -> argparse.ArgumentParser:
         choices=["scene", "room", "region", "instance"],
         help="level of the generated instruction (ignored with --instruction)",
     )
-    r.add_argument("--instruction", default=None, help="your own instruction text")
+    r.add_argument(
+        "--instruction", type=_instruction, default=None, help="your own instruction text"
+    )
     r.add_argument(
         "--start",
         type=_parse_pose,
@@ -625,9 +688,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="simulated perception profile",
     )
     r.add_argument("--config", default=None, help="SapNavConfig YAML")
-    r.add_argument("--seed", type=int, default=0, help="episode seed")
-    r.add_argument("--record", default=None, help="write a rerun recording (.rrd)")
-    r.add_argument("--topdown", default=None, help="write a top-down PNG of the episode")
+    r.add_argument("--seed", type=_seed, default=0, help="episode seed")
+    r.add_argument(
+        "--record", type=_file_with((".rrd",)), default=None, help="write a rerun recording"
+    )
+    r.add_argument(
+        "--topdown", type=_file_with((".png",)), default=None, help="write a top-down PNG"
+    )
     r.add_argument("--show-tree", action="store_true", help="print the tree every tick")
     r.add_argument(
         "--mission",
@@ -661,7 +728,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--executor", choices=["local", "ray"], default="local")
     b.add_argument("--address", default=None, help="Ray address (e.g. auto, ray://host:10001)")
     b.add_argument("--config", default=None, help="SapNavConfig YAML")
-    b.add_argument("--out", required=True, help="output folder")
+    b.add_argument("--out", type=_out_dir, required=True, help="output folder")
     b.add_argument("--resume", action="store_true", help="skip episodes already in results")
     b.add_argument(
         "--paper-tables", action="store_true", help="also run and print the paper's tables"
@@ -710,6 +777,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
+    except OSError as exc:  # a folder that cannot be written, a disk that is full
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        print(f"sapnav: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        if args.debug:
+            raise
+        return 2
     except KeyboardInterrupt:
         hint = ""
         if getattr(args, "command", None) == "bench":
@@ -719,6 +792,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             )
         print(f"sapnav: interrupted{hint}", file=sys.stderr)
         return 130
+    except Exception as exc:  # a defect: one line, the traceback on request
+        if args.debug:
+            raise
+        print(
+            f"sapnav: unexpected error: {type(exc).__name__}: {_clip(str(exc), 300)} "
+            "(run with --debug for the traceback)",
+            file=sys.stderr,
+        )
+        return 1
 
 
 if __name__ == "__main__":

@@ -180,3 +180,39 @@ def test_sim_show_list_and_unsatisfiable_instructions_say_what_the_house_has(
     err = capsys.readouterr().err
     assert "red bottle in the dining room" in err
     assert main(["sim", "show", "4"]) == 2  # neither --out nor --list
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["run", "--instruction", ""], "argument --instruction: the instruction is empty"),
+        (["run", "--instruction", "x" * 100_000], "100000 characters, more than 2000"),
+        (["run", "--seed", "-3"], "argument --seed: a seed is >= 0"),
+        (["run", "--topdown", "out.jpg"], "argument --topdown: out.jpg: the file name must end"),
+        (["run", "--start", "1,2,3,4"], "argument --start: expected x,y[,yaw]"),
+        (["sim", "gen", "--seed", "x", "--out", "o"], "argument --seed: not an integer"),
+    ],
+)
+def test_hostile_arguments_are_one_line_errors(
+    args: list[str], needle: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(args)
+    err = capsys.readouterr().err
+    assert info.value.code == 2 and err.count("\n") == 1 and needle in err
+    assert len(err) < 400  # a long instruction is clipped, not echoed whole
+
+
+def test_out_pointing_at_a_file_and_record_into_a_folder(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    f = tmp_path / "a-file"
+    f.write_text("x")
+    for args in (
+        ["bench", "--suite", "smoke", "--variants", "vlfm", "--out", str(f)],
+        ["run", "--record", str(tmp_path)],
+    ):
+        with pytest.raises(SystemExit) as info:
+            main(args)
+        assert info.value.code == 2
+        assert capsys.readouterr().err.count("\n") == 1
