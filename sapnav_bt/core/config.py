@@ -58,7 +58,9 @@ class AgentConfig(_Section):
 class SimConfig(_Section):
     """The embedded simulator."""
 
-    resolution: float = Field(0.05, gt=0.0, le=0.5, description="world raster cell size (m)")
+    resolution: float = Field(
+        0.05, ge=0.01, le=0.5, description="world raster cell size (m); finer would not fit memory"
+    )
     render_range: float = Field(12.0, gt=0.5, description="how far RGB rays march (m)")
     odometry_noise: bool = False
     odometry_noise_xy: float = Field(0.01, ge=0.0, description="std of xy noise per move (m)")

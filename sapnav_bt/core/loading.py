@@ -116,8 +116,9 @@ def _expanded_size(root: yaml.Node, source: str, error: ErrorType) -> None:
 
 def parse_yaml(text: str, source: str, error: ErrorType = FileFormatError) -> Any:
     """YAML text → data (``SafeLoader``), bounded in expanded size and depth."""
-    loader = yaml.SafeLoader(text)
+    loader: yaml.SafeLoader | None = None
     try:
+        loader = yaml.SafeLoader(text)  # the reader rejects control characters here
         node = loader.get_single_node()
         if node is None:
             return None
@@ -126,10 +127,11 @@ def parse_yaml(text: str, source: str, error: ErrorType = FileFormatError) -> An
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc)
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise _fail(error, f"YAML syntax error: {where}{problem}", source) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
 
 
 _JSON_STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"', re.S)

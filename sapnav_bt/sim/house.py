@@ -306,6 +306,27 @@ class HouseObject(_Model):
         }
 
 
+MAX_HOUSE_SPAN_M = 200.0
+"""The largest house extent accepted (m): far beyond any home, far below a raster that cannot
+be allocated."""
+DOOR_WALL_TOLERANCE_M = 0.35
+"""How far a door's centre may lie from the boundary of each of its two rooms (m)."""
+
+
+def _distance_to_boundary(room: Room, x: float, y: float) -> float:
+    """Distance from a point to the boundary of a room's floor (0 on it)."""
+    best = math.inf
+    for r in room.rects:
+        dx = max(r[0] - x, 0.0, x - r[2])
+        dy = max(r[1] - y, 0.0, y - r[3])
+        if dx == 0.0 and dy == 0.0:  # inside this rect: distance to its nearest edge
+            inner = min(x - r[0], r[2] - x, y - r[1], r[3] - y)
+            best = min(best, inner)
+        else:
+            best = min(best, math.hypot(dx, dy))
+    return best
+
+
 class House(_Model):
     """A whole house.  ``seed`` records the generator seed when generated."""
 
@@ -347,7 +368,67 @@ class House(_Model):
                 raise ValueError(
                     f"objects.{i} ({o.id}): centre ({o.x}, {o.y}) lies outside its room {o.room!r}"
                 )
+        self._check_geometry()
         return self
+
+    def _check_geometry(self) -> None:
+        """Semantic checks a schema cannot express: extent, overlaps, doors, supports,
+        connectivity. Each error names the items and says what is wrong."""
+        x0, y0, x1, y1 = self.bounds
+        span = max(x1 - x0, y1 - y0)
+        if span > MAX_HOUSE_SPAN_M:
+            cells = (x1 - x0) * (y1 - y0) / 0.05**2
+            raise ValueError(
+                f"the house spans {span:.0f} m; at most {MAX_HOUSE_SPAN_M:.0f} m (its 0.05 m "
+                f"raster would have {cells:.3g} cells, about {cells * 48 / 2**30:.3g} GiB)"
+            )
+        rects = [(r.id, rc) for r in self.rooms for rc in r.rects]
+        for i, (ra, a) in enumerate(rects):
+            for rb, b in rects[i + 1 :]:
+                if ra == rb:
+                    continue
+                w = min(a[2], b[2]) - max(a[0], b[0])
+                h = min(a[3], b[3]) - max(a[1], b[1])
+                if w > 1e-6 and h > 1e-6:
+                    raise ValueError(
+                        f"rooms {ra!r} and {rb!r} overlap ({w:.2f} m × {h:.2f} m); rooms may "
+                        "share walls but not floor"
+                    )
+        for i, d in enumerate(self.doors):
+            for rid in d.rooms:
+                gap = _distance_to_boundary(self.room(rid), d.x, d.y)
+                if gap > DOOR_WALL_TOLERANCE_M:
+                    raise ValueError(
+                        f"doors.{i} ({d.id}) at ({d.x}, {d.y}) is {gap:.2f} m from the wall of "
+                        f"room {rid!r}; a door must sit on the wall between its two rooms"
+                    )
+        by_id = {o.id: o for o in self.objects}
+        for o in self.objects:
+            seen = [o.id]
+            cur = o.on
+            while cur is not None:
+                if cur in seen:
+                    cycle = " → ".join([*seen[seen.index(cur) :], cur])
+                    raise ValueError(f"objects: supported_by cycle {cycle}")
+                seen.append(cur)
+                cur = by_id[cur].on if cur in by_id else None
+        if len(self.rooms) > 1:
+            links: dict[str, set[str]] = {r.id: set() for r in self.rooms}
+            for d in self.doors:
+                links[d.rooms[0]].add(d.rooms[1])
+                links[d.rooms[1]].add(d.rooms[0])
+            start = self.rooms[0].id
+            reached, todo = {start}, [start]
+            while todo:
+                for nxt in links[todo.pop()] - reached:
+                    reached.add(nxt)
+                    todo.append(nxt)
+            sealed = [r.id for r in self.rooms if r.id not in reached]
+            if sealed:
+                raise ValueError(
+                    f"room(s) {', '.join(map(repr, sealed))} have no door path from "
+                    f"{start!r}: the agent could never reach them (add a door)"
+                )
 
     # -- lookup -------------------------------------------------------------------------
     def room(self, room_id: str) -> Room:
@@ -409,8 +490,14 @@ class House(_Model):
 # -- files --------------------------------------------------------------------------------
 
 
+BOOLEAN_FIELDS = frozenset({"wall_mounted"})
+"""The only house-file fields whose values are booleans; anywhere else a boolean is a mistake
+(pydantic would read ``x: true`` as 1.0)."""
+
+
 def _reject_boolean_keys(data: Any, source: str, where: str) -> None:
-    """YAML 1.1 reads unquoted ``on``/``yes``/``no`` keys as booleans: say so clearly."""
+    """YAML 1.1 reads unquoted ``on``/``yes``/``no`` keys and values as booleans: keys never
+    are, and values only in :data:`BOOLEAN_FIELDS`; say so clearly."""
     if isinstance(data, dict):
         for k, v in data.items():
             if isinstance(k, bool):
@@ -420,10 +507,23 @@ def _reject_boolean_keys(data: Any, source: str, where: str) -> None:
                     path=source,
                     field=where or "<root>",
                 )
-            _reject_boolean_keys(v, source, f"{where}.{k}" if where else str(k))
+            here = f"{where}.{k}" if where else str(k)
+            if isinstance(v, bool) and k not in BOOLEAN_FIELDS:
+                raise HouseFileError(
+                    f"expected a number or a name, got the boolean {str(v).lower()} (YAML reads "
+                    "unquoted true/false/yes/no/on/off as booleans)",
+                    path=source,
+                    field=here,
+                )
+            _reject_boolean_keys(v, source, here)
     elif isinstance(data, list):
         for i, v in enumerate(data):
-            _reject_boolean_keys(v, source, f"{where}.{i}" if where else str(i))
+            here = f"{where}.{i}" if where else str(i)
+            if isinstance(v, bool):
+                raise HouseFileError(
+                    f"expected a number, got the boolean {str(v).lower()}", path=source, field=here
+                )
+            _reject_boolean_keys(v, source, here)
 
 
 def house_from_dict(data: Any, source: str = "<dict>") -> House:

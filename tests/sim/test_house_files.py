@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
 import yaml
@@ -245,3 +246,56 @@ def test_yaml_boolean_key_is_explained(tmp_path: Path) -> None:
     with pytest.raises(HouseFileError, match="supported_by") as exc:
         load_house(p)
     assert "objects.2" in str(exc.value)
+
+
+def _two_rooms() -> dict[str, object]:
+    from sapnav_bt.sim.generator import generate_house
+    from sapnav_bt.sim.house import house_to_dict
+
+    return house_to_dict(generate_house(3))
+
+
+def _overlap(d: Any) -> None:
+    first = d["rooms"][0]["areas"][0]["rects"][0]
+    d["rooms"][1]["areas"][0]["rects"].append(list(first))
+
+
+def _door_off_wall(d: Any) -> None:
+    d["doors"][0].update(x=d["doors"][0]["x"] + 2.0, y=d["doors"][0]["y"] + 2.0)
+
+
+def _huge(d: Any) -> None:
+    d["rooms"][0]["areas"][0]["rects"][0][2] = 100000.0
+
+
+@pytest.mark.parametrize(
+    ("edit", "needle"),
+    [
+        (_overlap, "overlap"),
+        (_door_off_wall, "a door must sit on the wall"),
+        (lambda d: d["objects"][0].update(x=True), "got the boolean true"),
+        (lambda d: d.update(doors=[]), "have no door path"),
+        (_huge, "the house spans"),
+    ],
+)
+def test_semantically_wrong_houses_are_refused(edit: Any, needle: str) -> None:
+    from sapnav_bt.core.errors import HouseFileError
+    from sapnav_bt.sim.house import house_from_dict
+
+    data = _two_rooms()
+    edit(data)
+    with pytest.raises(HouseFileError, match=needle):
+        house_from_dict(data, "hostile.yaml")
+
+
+def test_a_supported_by_cycle_is_refused() -> None:
+    from sapnav_bt.core.errors import HouseFileError
+    from sapnav_bt.sim.house import house_from_dict
+
+    data = _two_rooms()
+    objs = data["objects"]  # type: ignore[index]
+    a, b = objs[0], objs[1]  # type: ignore[index]
+    b["room"], b["x"], b["y"] = a["room"], a["x"], a["y"]
+    a["supported_by"], b["supported_by"] = b["id"], a["id"]
+    with pytest.raises(HouseFileError, match="supported_by cycle"):
+        house_from_dict(data, "cycle.yaml")
