@@ -194,7 +194,7 @@ class Episode(_Frozen):
     episode_id: str = Field(min_length=1)
     house: HouseRef
     start: Pose
-    instruction: str = Field(min_length=1)
+    instruction: str = Field(min_length=1, max_length=2000)
     granularity: Granularity
     goal: Goal
     target_ids: tuple[str, ...] = Field(min_length=1)

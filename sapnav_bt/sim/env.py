@@ -131,9 +131,16 @@ class SimEnv:
         """Load (or reuse) the episode's house, place the agent at the start, render step 0.
 
         Raises ``SimulationError`` when the start is not within ``START_SNAP_DISTANCE`` of
-        navigable space.
+        navigable space, or when a target id is not an object of the house.
         """
         house, raster, navgrid, renderer = self._world(episode.house)
+        known = {o.id for o in house.objects}
+        missing = [t for t in episode.target_ids if t not in known]
+        if missing:  # a metric against a target that does not exist would read as a failure
+            raise SimulationError(
+                f"episode {episode.episode_id}: target id(s) {', '.join(map(repr, missing))} "
+                f"are not objects of house {episode.house.key()}"
+            )
         start = episode.start
         if not navgrid.is_navigable(start.x, start.y):
             p = navgrid.nearest_navigable(start.x, start.y, START_SNAP_DISTANCE)

@@ -412,25 +412,28 @@ class House(_Model):
                     raise ValueError(f"objects: supported_by cycle {cycle}")
                 seen.append(cur)
                 cur = by_id[cur].on if cur in by_id else None
-        if len(self.rooms) > 1:
-            links: dict[str, set[str]] = {r.id: set() for r in self.rooms}
-            for d in self.doors:
-                links[d.rooms[0]].add(d.rooms[1])
-                links[d.rooms[1]].add(d.rooms[0])
-            start = self.rooms[0].id
-            reached, todo = {start}, [start]
-            while todo:
-                for nxt in links[todo.pop()] - reached:
-                    reached.add(nxt)
-                    todo.append(nxt)
-            sealed = [r.id for r in self.rooms if r.id not in reached]
-            if sealed:
-                raise ValueError(
-                    f"room(s) {', '.join(map(repr, sealed))} have no door path from "
-                    f"{start!r}: the agent could never reach them (add a door)"
-                )
 
     # -- lookup -------------------------------------------------------------------------
+    def sealed_rooms(self) -> list[str]:
+        """Rooms with no door path from the first room (the agent could never reach them).
+
+        Checked when a house *file* is read; a house built in code (a test's single corridor,
+        rooms for a perception test) may leave its rooms unconnected.
+        """
+        if len(self.rooms) <= 1:
+            return []
+        links: dict[str, set[str]] = {r.id: set() for r in self.rooms}
+        for d in self.doors:
+            links[d.rooms[0]].add(d.rooms[1])
+            links[d.rooms[1]].add(d.rooms[0])
+        start = self.rooms[0].id
+        reached, todo = {start}, [start]
+        while todo:
+            for nxt in links[todo.pop()] - reached:
+                reached.add(nxt)
+                todo.append(nxt)
+        return [r.id for r in self.rooms if r.id not in reached]
+
     def room(self, room_id: str) -> Room:
         """The room with this id."""
         for r in self.rooms:
@@ -532,11 +535,20 @@ def house_from_dict(data: Any, source: str = "<dict>") -> House:
         raise HouseFileError(f"expected a mapping, got {type(data).__name__}", path=source)
     _reject_boolean_keys(data, source, "")
     try:
-        return House.model_validate(data)
+        house = House.model_validate(data)
     except ValidationError as exc:
         raise HouseFileError(
             format_pydantic_error(exc), path=source, field=first_error_field(exc)
         ) from exc
+    sealed = house.sealed_rooms()
+    if sealed:
+        raise HouseFileError(
+            f"room(s) {', '.join(map(repr, sealed))} have no door path from "
+            f"{house.rooms[0].id!r}: the agent could never reach them (add a door)",
+            path=source,
+            field="doors",
+        )
+    return house
 
 
 def load_house(path: str | Path) -> House:

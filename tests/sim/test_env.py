@@ -23,7 +23,7 @@ from sapnav_bt.core.types import (
     Pose,
 )
 from sapnav_bt.sim.env import SimEnv, SimPrivileged
-from sapnav_bt.sim.house import Area, House, Room, Wall
+from sapnav_bt.sim.house import Area, House, HouseObject, Room, Wall
 from sapnav_bt.sim.raster import WorldRaster
 
 W, H = 64, 48
@@ -39,7 +39,25 @@ def corridor_house() -> House:
         Wall(id="w", x0=0.0, y0=0.0, x1=0.0, y1=1.2, thickness=t),
         Wall(id="e", x0=10.0, y0=0.0, x1=10.0, y1=1.2, thickness=t),
     ]
-    return House(rooms=[room], walls=walls)
+    # the episodes' target: a picture on the east wall (wall-mounted: it blocks no floor)
+    picture = HouseObject(
+        id="picture_0",
+        category="picture",
+        room="hall",
+        x=9.9,
+        y=0.6,
+        width=0.6,
+        depth=0.1,
+        front_yaw=3.141593,
+        bottom=1.2,
+        top=1.7,
+        colour="red",
+        material="wood",
+        size="medium",
+        shape="rectangular",
+        wall_mounted=True,
+    )
+    return House(rooms=[room], walls=walls, objects=[picture])
 
 
 @dataclass(frozen=True)
@@ -78,10 +96,10 @@ def episode(start: Pose = START, max_steps: int = 500, seed: int = 7) -> Episode
         episode_id="e0",
         house=HouseRef(path="corridor.yaml"),
         start=start,
-        instruction="Find the bed",
+        instruction="Find the picture",
         granularity=Granularity.SCENE,
-        goal=Goal(granularity=Granularity.SCENE, category="bed"),
-        target_ids=("bed_0",),
+        goal=Goal(granularity=Granularity.SCENE, category="picture"),
+        target_ids=("picture_0",),
         view_points=((9.0, 0.6),),
         geodesic_distance=8.0,
         max_steps=max_steps,
@@ -227,3 +245,12 @@ def test_default_renderer_path() -> None:
     assert float(obs.depth.max()) > 0.0
     env.step(Action.MOVE_FORWARD)
     assert env.pose.x == pytest.approx(1.25)
+
+
+def test_an_episode_whose_target_is_not_in_the_house_is_refused() -> None:
+    from sapnav_bt.core.errors import SimulationError
+
+    env = make_env()
+    bad = episode().model_copy(update={"target_ids": ("picture_0", "nope_7")})
+    with pytest.raises(SimulationError, match="target id\\(s\\) 'nope_7' are not objects"):
+        env.reset(bad)
