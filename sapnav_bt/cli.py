@@ -169,6 +169,33 @@ def cmd_episodes_gen(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_missions_gen(args: argparse.Namespace) -> int:
+    """Generate multi-goal missions (LangMap-style 5-subtask sequences) into one file."""
+    from .core.types import HouseRef
+    from .eval.missions import generate_missions, save_missions
+
+    houses = _expand_houses(args.houses)
+    if not houses:
+        raise SapNavError("--houses: give at least one seed, seed range (0-9) or house file")
+    if args.per_mission < 1 or args.per_house < 1:
+        raise SapNavError("--per-mission and --per-house must be >= 1")
+    missions = []
+    for item in houses:
+        house, seed, path = _load_house(item)
+        ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
+        missions.extend(
+            generate_missions(
+                house, args.per_house, seed=args.seed, length=args.per_mission, house_ref=ref
+            )
+        )
+    out = save_missions(missions, args.out)
+    print(
+        f"wrote {len(missions)} mission(s) of {args.per_mission} subtasks to {out} "
+        f"(run them: sapnav run --mission {out})"
+    )
+    return 0
+
+
 def _run_missions(args: argparse.Namespace, cfg: object) -> int:
     """``sapnav run --mission FILE``: every mission of the file, per-subtask results, SeqSR."""
     from .core.config import SapNavConfig
@@ -660,6 +687,19 @@ def build_parser() -> argparse.ArgumentParser:
     eg.add_argument("--out", required=True, help="output file (.json or .jsonl)")
     eg.add_argument("--quiet", action="store_true", help="no progress bar")
     eg.set_defaults(func=cmd_episodes_gen)
+
+    ms = sub.add_parser("missions", help="multi-goal missions").add_subparsers(
+        dest="missions_command", required=True
+    )
+    mg = ms.add_parser("gen", help="generate missions of N subtasks per house")
+    mg.add_argument(
+        "--houses", nargs="+", required=True, help="seeds, seed ranges (0-9) or house files"
+    )
+    mg.add_argument("--per-mission", type=int, default=5, help="subtasks per mission")
+    mg.add_argument("--per-house", type=int, default=2, help="missions per house")
+    mg.add_argument("--seed", type=_seed, default=0, help="seed of the mission sampler")
+    mg.add_argument("--out", required=True, help="output file (.json or .jsonl)")
+    mg.set_defaults(func=cmd_missions_gen)
 
     r = sub.add_parser("run", help="run one episode in the embedded simulator")
     r.add_argument("--house", default="0", help="generator seed or house file (default 0)")

@@ -49,3 +49,18 @@ def test_every_tree_file_in_the_docs_loads_and_builds(
         tf = loads_tree_file(text, f"docs/{page}")
         for g in tf.granularities:
             assert build_from_file(tf, g) is not None
+
+
+def test_the_missions_page_example_runs() -> None:
+    (code,) = [b for b in _blocks("missions.md", "python") if "generate_missions(house" in b]
+    exec(compile(code, "docs/missions.md", "exec"), {})
+
+
+def test_missions_gen_from_the_command_line(tmp_path: Path) -> None:
+    from sapnav_bt.cli import main
+    from sapnav_bt.eval.missions import load_missions
+
+    out = tmp_path / "m.jsonl"
+    assert main(["missions", "gen", "--houses", "0", "--per-house", "2", "--out", str(out)]) == 0
+    missions = load_missions(out)
+    assert len(missions) == 2 and all(len(m.subtasks) == 5 for m in missions)
