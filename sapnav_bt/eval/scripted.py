@@ -18,24 +18,12 @@ from ..core.types import Action, Episode, Observation
 from ..sim.env import SimEnv
 
 
-class OracleAgent:
-    """Plans the shortest discrete action sequence to a view point with the true map, then STOPs.
+class _ScriptedAgent:
+    """The runner's :class:`~sapnav_bt.core.env.Agent` protocol for agents without models."""
 
-    A* over the agent's own dynamics (forward 0.25 m with the simulator's collision check,
-    30° turns), states deduplicated on a 5 cm × heading lattice, cost = path length (+ a
-    tiny cost per turn), heuristic = the true geodesic distance to the nearest view point.
-    It replans if the executed motion ever differs from the plan. Evaluation-only: it reads
-    ground truth.
-    """
-
-    def __init__(
-        self, env: SimEnv, stop_distance: float = 0.15, max_expansions: int = 200_000
-    ) -> None:
-        self.env = env
-        self.stop_distance = stop_distance
-        self.max_expansions = max_expansions
-        self._plan: list[Action] = []
-        self._expect: tuple[float, float, float] | None = None
+    def reset(self, episode: Episode) -> None:  # pragma: no cover - subclasses implement
+        """Prepare for an episode."""
+        raise NotImplementedError
 
     @property
     def name(self) -> str:
@@ -53,6 +41,26 @@ class OracleAgent:
     def model_errors(self) -> dict[str, int]:
         """No models: no failed calls."""
         return {}
+
+
+class OracleAgent(_ScriptedAgent):
+    """Plans the shortest discrete action sequence to a view point with the true map, then STOPs.
+
+    A* over the agent's own dynamics (forward 0.25 m with the simulator's collision check,
+    30° turns), states deduplicated on a 5 cm × heading lattice, cost = path length (+ a
+    tiny cost per turn), heuristic = the true geodesic distance to the nearest view point.
+    It replans if the executed motion ever differs from the plan. Evaluation-only: it reads
+    ground truth.
+    """
+
+    def __init__(
+        self, env: SimEnv, stop_distance: float = 0.15, max_expansions: int = 200_000
+    ) -> None:
+        self.env = env
+        self.stop_distance = stop_distance
+        self.max_expansions = max_expansions
+        self._plan: list[Action] = []
+        self._expect: tuple[float, float, float] | None = None
 
     def reset(self, episode: Episode) -> None:
         """Forget the previous plan; stop comfortably inside the success radius."""
@@ -131,30 +139,13 @@ class OracleAgent:
         return action
 
 
-class RandomAgent:
+class RandomAgent(_ScriptedAgent):
     """Acts uniformly at random (STOP with a small probability each step)."""
 
     def __init__(self, seed: int = 0, p_stop: float = 0.01) -> None:
         self.seed = seed
         self.p_stop = p_stop
         self.rng = np.random.default_rng(seed)
-
-    @property
-    def name(self) -> str:
-        """The name results record."""
-        return type(self).__name__
-
-    def start(self, episode: Episode, first: Observation, *, keep_world: bool = False) -> None:
-        """Begin an episode (the runner's :class:`~sapnav_bt.core.env.Agent` protocol)."""
-        self.reset(episode)
-
-    def model_calls(self) -> dict[str, int]:
-        """No models: no calls."""
-        return {}
-
-    def model_errors(self) -> dict[str, int]:
-        """No models: no failed calls."""
-        return {}
 
     def reset(self, episode: Episode) -> None:
         """Reseed from the episode so runs are reproducible."""

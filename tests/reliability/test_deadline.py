@@ -3,10 +3,9 @@ it past ``deadline_s`` (connect, reads, retries and re-asks together)."""
 
 from __future__ import annotations
 
-import threading
 import time
-from collections.abc import Iterator
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from collections.abc import Callable
+from http.server import BaseHTTPRequestHandler
 from typing import Any
 
 import pytest
@@ -39,19 +38,8 @@ class _Trickle(BaseHTTPRequestHandler):
 
 
 @pytest.fixture
-def trickle(monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
-    for var in ("http_proxy", "HTTP_PROXY", "https_proxy", "HTTPS_PROXY", "all_proxy", "ALL_PROXY"):
-        monkeypatch.delenv(var, raising=False)
-    httpd = ThreadingHTTPServer(("127.0.0.1", 0), _Trickle)
-    httpd.daemon_threads = True
-    threading.Thread(
-        target=httpd.serve_forever, kwargs={"poll_interval": 0.01}, daemon=True
-    ).start()
-    try:
-        yield f"http://127.0.0.1:{httpd.server_address[1]}/v1"
-    finally:
-        httpd.shutdown()
-        httpd.server_close()
+def trickle(loopback: Callable[[type], str]) -> str:
+    return loopback(_Trickle) + "/v1"
 
 
 def test_a_trickling_server_cannot_outlast_the_deadline(trickle: str) -> None:

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Iterator
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from collections.abc import Callable
+from http.server import BaseHTTPRequestHandler
 from typing import Any, ClassVar
 
 import pytest
@@ -32,22 +31,11 @@ class _Target(BaseHTTPRequestHandler):
         return None
 
 
-def _serve(handler: type[BaseHTTPRequestHandler]) -> tuple[ThreadingHTTPServer, str]:
-    httpd = ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    httpd.daemon_threads = True
-    threading.Thread(
-        target=httpd.serve_forever, kwargs={"poll_interval": 0.01}, daemon=True
-    ).start()
-    return httpd, f"http://127.0.0.1:{httpd.server_address[1]}"
-
-
 @pytest.fixture
-def servers(monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[str, str]]:
-    for var in ("http_proxy", "HTTP_PROXY", "https_proxy", "HTTPS_PROXY", "all_proxy", "ALL_PROXY"):
-        monkeypatch.delenv(var, raising=False)
+def servers(loopback: Callable[[type], str], monkeypatch: pytest.MonkeyPatch) -> tuple[str, str]:
     monkeypatch.setenv("CANARY_KEY", CANARY)
     _Target.seen.clear()
-    target, target_url = _serve(_Target)
+    target_url = loopback(_Target)
 
     class _Redirect(BaseHTTPRequestHandler):
         def do_POST(self) -> None:
@@ -58,13 +46,7 @@ def servers(monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[str, str]]:
         def log_message(self, *args: Any) -> None:
             return None
 
-    hostile, hostile_url = _serve(_Redirect)
-    try:
-        yield hostile_url, target_url
-    finally:
-        for s in (hostile, target):
-            s.shutdown()
-            s.server_close()
+    return loopback(_Redirect), target_url
 
 
 def _client(base: str, **kw: Any) -> ChatClient:
