@@ -189,3 +189,14 @@ def test_the_private_name_guard_catches_reach_ins() -> None:
     ]
     assert private_reach_ins("from a.b import _hidden\n", "x.py")
     assert not private_reach_ins("class A:\n    def f(self, o):\n        o._n = 1\n", "x.py")
+
+
+def test_no_leaf_reads_an_ablation_flag() -> None:
+    """Ablations are tree shapes: no leaf looks at a service's ``variant``."""
+    found = []
+    for path in sorted((PKG / "behaviours").rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute) and node.attr == "variant":
+                found.append(f"{path.relative_to(ROOT)}:{node.lineno}")
+    assert not found, found

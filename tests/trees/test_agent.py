@@ -163,3 +163,30 @@ def test_a_stop_forced_by_the_step_budget_is_never_a_success() -> None:
     assert _stop_at_target(GiveUp()) == (True, "success")  # a decided STOP there succeeds
     ok, cause = _stop_at_target(StepBudget())
     assert not ok and cause in ("step_budget", "never_saw_target")
+
+
+class DeclaresNonsense(SapNavBehaviour):
+    """Declares a key no schema knows."""
+
+    READS = ("no_such_key",)
+
+    def update(self) -> Status:
+        return Status.SUCCESS
+
+
+def test_an_unknown_declared_key_fails_when_built() -> None:
+    with (
+        _agent(lambda g: DeclaresNonsense()) as agent,
+        pytest.raises(TreeError, match=r"declares unknown blackboard key 'no_such_key'"),
+    ):
+        agent.reset("find the sofa", wall_observation(2.0, intrinsics=K))
+
+
+def test_a_value_that_is_not_a_port_is_refused_when_written() -> None:
+    from sapnav_bt.behaviours.explore import Explore
+    from sapnav_bt.testing import LeafHarness
+
+    with pytest.raises(TreeError, match="blackboard key 'world' expects WorldPort"):
+        LeafHarness(Explore(), world="not a WorldModel")
+    with pytest.raises(TreeError, match="blackboard key 'avv' expects AVVPort"):
+        LeafHarness(Explore(), avv=42)
