@@ -155,6 +155,13 @@ class AVV:
         state = self.state(candidate_id)
         if state.moving:
             return SufficiencyResult(False, None, None, "repositioning")
+        if state.history and state.history[-1].observation is obs:
+            # this frame was scored already in this tick (a reposition that ended where it
+            # began): the answer would be the same, so it is not asked or recorded again
+            last = state.history[-1]
+            ok = last.score >= self.tau
+            view_ok = last.view if ok and isinstance(last.view, VerificationView) else None
+            return SufficiencyResult(ok, last.score, view_ok, f"s = {last.score} (this frame)")
         view = self.current_view(candidate_id, obs)
         if view is None:
             if state.last_score is None:

@@ -856,6 +856,7 @@ class FakeAVV:
         routes: Iterable[Sequence[Action]] = (),
     ) -> None:
         self.tau = int(tau)
+        self._scored_obs: dict[int, Observation] = {}
         self.scores: deque[int | BaseException] | None = None
         if scores is not None:
             self.scores = deque(s if isinstance(s, BaseException) else int(s) for s in scores)
@@ -928,6 +929,11 @@ class FakeAVV:
         track = self._track(candidate_id)
         if track.moving:
             return SufficiencyResult(False, None, None, "repositioning")
+        if track.history and self._scored_obs.get(candidate_id) is obs:  # as the real AVV
+            s_prev, v_prev = track.history[-1]
+            ok_prev = s_prev >= self.tau
+            return SufficiencyResult(ok_prev, s_prev, v_prev if ok_prev else None, "this frame")
+        self._scored_obs[candidate_id] = obs
         view = self.current_view(candidate_id, obs)
         if view is None:
             if not track.history:
