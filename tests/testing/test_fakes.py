@@ -378,7 +378,7 @@ def test_fake_avv_scripted_scores_against_tau() -> None:
     avv = FakeAVV(tau=6, scores=[5, 6, PerceptionError("down")])
     cand, obs = make_candidate(1), wall_observation(2.0)
     p = FakePerception()
-    results = [avv.evaluate(1, cand, obs, p) for _ in range(3)]
+    results = [avv.evaluate(1, cand, wall_observation(2.0, step=i), p) for i in range(3)]
     assert [(r.sufficient, r.score) for r in results] == [(False, 5), (True, 6), (False, 2)]
     assert results[1].view is not None and results[1].view.score == 6
     assert results[0].view is None and results[0].note == "s = 5 (τ = 6)"
@@ -387,14 +387,19 @@ def test_fake_avv_scripted_scores_against_tau() -> None:
     assert p.calls == []  # scripted scores: no model call
     with pytest.raises(ScriptError):
         avv.evaluate(1, cand, obs, p)
+    # a frame already scored is not scored again (as the real AVV)
+    again = wall_observation(2.0, step=9)
+    avv2 = FakeAVV(tau=6, scores=[5])
+    assert avv2.evaluate(1, cand, again, p).score == 5
+    assert avv2.evaluate(1, cand, again, p).note == "this frame" and avv2.scored(1) == [5]
 
 
 def test_fake_avv_asks_perception_without_a_score_script() -> None:
     avv = FakeAVV()
     p = FakePerception(sufficiency=[8, ModelServerError("gone")])
-    cand, obs = make_candidate(1), wall_observation(2.0)
-    assert avv.evaluate(1, cand, obs, p).score == 8
-    assert avv.evaluate(1, cand, obs, p).score == 2
+    cand = make_candidate(1)
+    assert avv.evaluate(1, cand, wall_observation(2.0, step=0), p).score == 8
+    assert avv.evaluate(1, cand, wall_observation(2.0, step=1), p).score == 2
     assert p.calls == ["sufficiency", "sufficiency"]
 
 
