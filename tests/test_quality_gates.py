@@ -140,8 +140,12 @@ def test_no_unsafe_loaders() -> None:
     assert not offenders, "unsafe loaders: " + ", ".join(offenders)
 
 
+# public names of the standard library that start with an underscore
+_STDLIB_UNDERSCORE = frozenset({"_exit", "_asdict", "_replace", "_fields", "_make"})
+
+
 def _private(name: str) -> bool:
-    return name.startswith("_") and not name.startswith("__")
+    return name.startswith("_") and not name.startswith("__") and name not in _STDLIB_UNDERSCORE
 
 
 def _own_private_names(tree: ast.Module) -> set[str]:
