@@ -21,7 +21,7 @@ import py_trees
 from py_trees.common import Status
 
 from ..blackboard import SCHEMA, KeySpec, Schema, TypedClient
-from ..blackboard.ports import AVVPort, PerceptionPort, QSSRPort, WorldPort
+from ..blackboard.ports import PORT_TYPES, AVVPort, PerceptionPort, QSSRPort, WorldPort
 from ..core.config import SapNavConfig
 from ..core.errors import TreeError
 from ..core.types import Action, Goal, Observation
@@ -46,8 +46,6 @@ def uses(
 
     The same as setting ``PORTS``, ``READS``, ``WRITES``, ``OPTIONAL_READS`` (and ``ACTS``).
     """
-    from ..blackboard.ports import PORT_TYPES
-
     bad = [p for p in ports if p not in PORT_TYPES]
     if bad:
         raise TreeError(f"unknown port(s) {', '.join(bad)}; choose from {', '.join(PORT_TYPES)}")
