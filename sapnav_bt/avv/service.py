@@ -78,12 +78,21 @@ class SufficiencyResult:
 
 @dataclass
 class CandidateLog:
-    """What AVV did with one candidate (diagnostics)."""
+    """What AVV did with one candidate (diagnostics).
+
+    ``redetects``: re-detections asked at ``v*`` (the reposition ended facing the candidate
+    and this step's detections missed it); ``redetect_hits``: those that found it (the view
+    was scored); ``redetect_misses``: those that did not, or could not be answered — each
+    one a reposition attempt lost to a missed detection.
+    """
 
     scores: list[int] = field(default_factory=list)
     repositions: int = 0
     verdict: bool | None = None
     reason: str = ""
+    redetects: int = 0
+    redetect_hits: int = 0
+    redetect_misses: int = 0
 
 
 class AVV:
@@ -108,6 +117,7 @@ class AVV:
         self.last_choice: ViewpointChoice | None = None
         self._move_steps: dict[int, int] = {}
         self._tried: dict[int, list[tuple[float, float]]] = {}
+        self._aimed: set[int] = set()
 
     def reset_goal(self) -> None:
         """Forget every per-candidate state (a new goal of a mission keeps the maps)."""
@@ -116,6 +126,7 @@ class AVV:
         self.last_choice = None
         self._move_steps.clear()
         self._tried.clear()
+        self._aimed.clear()
 
     def state(self, candidate_id: int) -> RepositionState:
         """The reposition state of a candidate (created on first use).
@@ -151,10 +162,20 @@ class AVV:
         frame is not sent to the model; the first time (nothing scored yet for it) it is
         recorded as ``s = 2`` with its best stored view, so the best-``s`` fallback has a
         view to use. An unanswerable model call counts as insufficient (``s = 2``).
+
+        Right after a reposition that ended facing the candidate (the first evaluation
+        since), a candidate missing from this step's detections is looked for once more
+        (``avv.redetect_at_viewpoint``, on by default): the detector is asked for its
+        category on this observation, and a detection that fuses into this candidate
+        (:meth:`~sapnav_bt.mapping.world.WorldModel.match_detection`) is scored as usual.
+        Otherwise — also when the re-detection cannot be answered — the view is not scored
+        and the attempt is lost, as without the re-detection (``CandidateLog.redetect_*``).
         """
         state = self.state(candidate_id)
         if state.moving:
             return SufficiencyResult(False, None, None, "repositioning")
+        aimed = candidate_id in self._aimed
+        self._aimed.discard(candidate_id)  # only the first evaluation at v* re-detects
         if state.history and state.history[-1].observation is obs:
             # this frame was scored already in this tick (a reposition that ended where it
             # began): the answer would be the same, so it is not asked or recorded again
@@ -163,6 +184,15 @@ class AVV:
             view_ok = last.view if ok and isinstance(last.view, VerificationView) else None
             return SufficiencyResult(ok, last.score, view_ok, f"s = {last.score} (this frame)")
         view = self.current_view(candidate_id, obs)
+        found = ""
+        if view is None and aimed and self.config.avv.redetect_at_viewpoint:
+            view, note, error = self.redetect(candidate_id, cand, obs, perception)
+            if view is None:
+                if state.last_score is None:
+                    state.record(2, obs, self.fallback_view(cand))
+                    self.log(candidate_id).scores.append(2)
+                return SufficiencyResult(False, None, None, note, model_error=error)
+            found = "; re-detected at v*"
         if view is None:
             if state.last_score is None:
                 state.record(2, obs, self.fallback_view(cand))
@@ -180,7 +210,41 @@ class AVV:
         state.record(s, obs, view)
         self.log(candidate_id).scores.append(s)
         ok = s >= self.tau
-        return SufficiencyResult(ok, s, view if ok else None, f"s = {s} (τ = {self.tau})")
+        note = f"s = {s} (τ = {self.tau}{found})"
+        return SufficiencyResult(ok, s, view if ok else None, note)
+
+    def redetect(
+        self,
+        candidate_id: int,
+        cand: ObjectCandidate,
+        obs: Observation,
+        perception: PerceptionPort,
+    ) -> tuple[VerificationView | None, str, bool]:
+        """Ask the detector once more for the candidate's category on ``obs``.
+
+        Returns the view with the best-scoring detection that fuses into this candidate
+        (``None`` when none does), a note, and whether the detector could not answer (a
+        ``PerceptionError``, counted as a miss). Counted in the candidate's log.
+        """
+        entry = self.log(candidate_id)
+        entry.redetects += 1
+        try:
+            detections = perception.detect(obs, [cand.label])
+        except PerceptionError as exc:  # policy: a miss, the attempt is lost
+            entry.redetect_misses += 1
+            note = f"re-detection at v* could not be answered ({exc}); candidate not in view"
+            return None, note, True
+        best: Detection | None = None
+        for det in detections:
+            if det.label != cand.label or (best is not None and det.score <= best.score):
+                continue
+            if self.world.match_detection(det, obs) == candidate_id:
+                best = det
+        if best is None:
+            entry.redetect_misses += 1
+            return None, "candidate not in view (not re-detected at v*)", False
+        entry.redetect_hits += 1
+        return VerificationView(obs, best), "re-detected at v*", False
 
     def begin_reposition(
         self, candidate_id: int, cand: ObjectCandidate, pose: Pose
@@ -193,6 +257,7 @@ class AVV:
         self.state(candidate_id).start_reposition(choice)
         self.log(candidate_id).repositions += 1
         self._move_steps[candidate_id] = 0
+        self._aimed.discard(candidate_id)
         return choice
 
     def reposition_step(
@@ -202,6 +267,8 @@ class AVV:
 
         Walks to ``v*`` and turns to face the candidate; gives up (and counts the attempt as
         arrived) after ``reposition_max_steps`` steps or when ``v*`` cannot be planned to.
+        A reposition that ended facing the candidate (not given up) lets the next
+        :meth:`evaluate` re-detect it.
         """
         state = self.state(candidate_id)
         choice = state.target
@@ -225,6 +292,8 @@ class AVV:
         if turn is not None and not give_up:
             return turn
         state.arrived()
+        if not give_up:
+            self._aimed.add(candidate_id)
         return None
 
     def record_verdict(self, candidate_id: int, accepted: bool, reason: str = "") -> None:

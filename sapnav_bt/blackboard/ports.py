@@ -74,6 +74,10 @@ class WorldPort(Protocol):
         """Merge detections into the object map; the ids touched."""
         ...
 
+    def match_detection(self, detection: Detection, obs: Observation) -> int | None:
+        """The candidate a detection in ``obs`` would fuse into (``None``: a new object)."""
+        ...
+
     def best_frontier(self, previous: int | None, exclude: Iterable[int] = ()) -> Frontier | None:
         """The frontier to explore next (with hysteresis toward ``previous``)."""
         ...

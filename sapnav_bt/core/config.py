@@ -230,6 +230,12 @@ class AVVConfig(_Section):
     min_candidate_score: float = Field(
         0.3, ge=0.0, le=1.0, description="detections below this never become candidates"
     )
+    redetect_at_viewpoint: bool = Field(
+        True,
+        description="when a reposition ends facing the candidate and this step's detections "
+        "miss it, ask the detector once more for its category on that view and score the view "
+        "if a detection fuses into the candidate; otherwise the attempt is lost (counted)",
+    )
 
 
 class BaselinesConfig(_Section):

@@ -151,6 +151,11 @@ class EpisodeDiagnostics:
                 "false_accepts": sum(1 for v, t in verdicts if v and not t),
                 "true_rejects": sum(1 for v, t in verdicts if not v and not t),
                 "false_rejects": sum(1 for v, t in verdicts if not v and t),
+                "redetects": sum(lg.redetects for lg in logs.values()),
+                "redetect_hits": sum(lg.redetect_hits for lg in logs.values()),
+                "reposition_attempts_lost_to_missed_detection": sum(
+                    lg.redetect_misses for lg in logs.values()
+                ),
             }
         if agent.qssr is not None and raster is not None:
             out["qssr"] = qssr_diagnostics(agent, raster, self.episode)

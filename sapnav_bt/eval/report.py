@@ -95,6 +95,11 @@ def _avv(records: Sequence[Mapping[str, Any]]) -> dict[str, Any] | None:
     correct = sum(_numbers(having, "avv", "verification_correct"))
     accepted = sum(_numbers(having, "avv", "accepted"))
     false_accepts = sum(_numbers(having, "avv", "false_accepts"))
+
+    def total(key: str) -> int | None:  # None where no record has it (older records)
+        values = _numbers(having, "avv", key)
+        return int(sum(values)) if values else None
+
     return {
         "episodes": len(having),
         "candidates": int(sum(_numbers(having, "avv", "candidates"))),
@@ -103,6 +108,11 @@ def _avv(records: Sequence[Mapping[str, Any]]) -> dict[str, Any] | None:
         "verification_accuracy": correct / verified if verified else None,
         "false_accept_rate": false_accepts / accepted if accepted else None,
         "repositions_per_candidate": _mean(_numbers(having, "avv", "repositions_per_candidate")),
+        "redetects": total("redetects"),
+        "redetect_hits": total("redetect_hits"),
+        "reposition_attempts_lost_to_missed_detection": total(
+            "reposition_attempts_lost_to_missed_detection"
+        ),
     }
 
 
@@ -209,6 +219,10 @@ def _num(v: Any, fmt: str = ".2f") -> str:
     return "–" if v is None else format(float(v), fmt)
 
 
+def _count(v: Any) -> str:
+    return "–" if v is None else str(int(v))
+
+
 def _table(header: Sequence[str], rows: Iterable[Sequence[str]]) -> list[str]:
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines.extend("| " + " | ".join(r) + " |" for r in rows)
@@ -311,6 +325,7 @@ def render_markdown(summary: Mapping[str, Any]) -> str:
                 "verification accuracy",
                 "false-accept rate",
                 "repositions / candidate",
+                "attempts lost to missed detection",
             ],
             [
                 [
@@ -320,6 +335,7 @@ def render_markdown(summary: Mapping[str, Any]) -> str:
                     _num(a["verification_accuracy"]),
                     _num(a["false_accept_rate"]),
                     _num(a["repositions_per_candidate"]),
+                    _count(a.get("reposition_attempts_lost_to_missed_detection")),
                 ]
                 for v, a in arows
             ],

@@ -230,6 +230,28 @@ class ObjectMap:
                 touched.append(cid)
         return touched
 
+    def match(
+        self, detection: Detection, depth: npt.NDArray[np.floating], pose: Pose
+    ) -> int | None:
+        """The id of the candidate ``detection`` would fuse into, without fusing it.
+
+        The detection is back-projected exactly as :meth:`add` does and matched by the same
+        rule (the nearest same-label candidate whose points lie within ``merge_distance``);
+        ``None`` when it has too few valid 3-D points or would start a new candidate. The map
+        is not changed.
+        """
+        h, w = self.intrinsics.height, self.intrinsics.width
+        if depth.shape != (h, w):
+            raise ObservationError(
+                f"expected shape {(h, w)} from the camera intrinsics, got {depth.shape}",
+                field="depth",
+            )
+        cloud, _ = self._cloud(detection, depth, pose)
+        if cloud is None:
+            return None
+        best = self._nearest(detection.label, cloud)
+        return best.id if best is not None else None
+
     # -- per detection -------------------------------------------------------------------
     def _pixels(self, det: Detection) -> tuple[I64, I64, int]:
         """Pixel rows/cols of the eroded mask (or box) and the mask's pixel count."""
@@ -312,21 +334,7 @@ class ObjectMap:
         observation: Observation | None,
     ) -> int:
         """Merge ``cloud`` into the nearest same-label candidate in reach, or start one."""
-        md = self.config.merge_distance
-        x0, y0 = cloud[:, :2].min(axis=0)
-        x1, y1 = cloud[:, :2].max(axis=0)
-        best: ObjectCandidate | None = None
-        best_d = math.inf
-        for cand in self._candidates.values():
-            if cand.label != det.label:
-                continue
-            bx0, by0, bx1, by1 = cand.bounds_xy
-            if bx0 > x1 + md or bx1 < x0 - md or by0 > y1 + md or by1 < y0 - md:
-                continue
-            dist, _ = cand.tree().query(cloud[:, :2], k=1, distance_upper_bound=md)
-            dmin = float(np.min(dist))
-            if dmin <= md and dmin < best_d:
-                best, best_d = cand, dmin
+        best = self._nearest(det.label, cloud)
         view = CandidateView(
             step=step,
             pose=pose,
@@ -369,6 +377,25 @@ class ObjectMap:
             del cand.views[self.config.max_views :]
         self._refresh(cand)
         return cand.id
+
+    def _nearest(self, label: str, cloud: F64) -> ObjectCandidate | None:
+        """The ``label`` candidate nearest ``cloud`` with a point within ``merge_distance``."""
+        md = self.config.merge_distance
+        x0, y0 = cloud[:, :2].min(axis=0)
+        x1, y1 = cloud[:, :2].max(axis=0)
+        best: ObjectCandidate | None = None
+        best_d = math.inf
+        for cand in self._candidates.values():
+            if cand.label != label:
+                continue
+            bx0, by0, bx1, by1 = cand.bounds_xy
+            if bx0 > x1 + md or bx1 < x0 - md or by0 > y1 + md or by1 < y0 - md:
+                continue
+            dist, _ = cand.tree().query(cloud[:, :2], k=1, distance_upper_bound=md)
+            dmin = float(np.min(dist))
+            if dmin <= md and dmin < best_d:
+                best, best_d = cand, dmin
+        return best
 
     def _cap(self, pts: F64) -> F64:
         """De-duplicate on ``point_voxel`` (first point per voxel), then subsample evenly."""

@@ -202,6 +202,16 @@ class WorldModel:
                     touched.append(cid)
         return touched
 
+    def match_detection(self, detection: Detection, obs: Observation) -> int | None:
+        """The candidate a detection in ``obs`` would fuse into, without fusing it.
+
+        The same back-projection and association as :meth:`add_detections` (nearest
+        same-label candidate within ``objects.merge_distance``); ``None`` when it would start
+        a new candidate or has too few valid depth points. Changes nothing (AVV matches a
+        re-detection at ``v*`` to its candidate with it).
+        """
+        return self._objects.match(detection, obs.depth, obs.pose)
+
     # -- frontiers ---------------------------------------------------------------------
     def frontiers(self) -> list[Frontier]:
         """This step's frontiers (computed once per step)."""

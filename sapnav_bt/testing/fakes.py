@@ -267,11 +267,15 @@ class FakeWorld:
     * ``frontiers``: :meth:`best_frontier` picks from them (``previous`` if still eligible,
       else the first one neither excluded nor visited).
     * ``detections``: the ids :meth:`add_detections` returns per call (default ``[]``).
+    * ``matches``: the answers of :meth:`match_detection`, in order (a candidate id, ``None``:
+      a new object, or an exception); when empty, the first candidate with the detection's
+      label (``None`` when there is none).
 
     Records ``blacklisted`` (id → reason) and ``blacklist_calls``, ``step_calls``,
     ``face_calls``, ``approach_calls``, ``visited_frontiers``, ``updates`` (observation
-    steps), ``values`` (value-map scores), ``detection_calls``, and ``calls`` (method names
-    in order). Unlike ``WorldModel.blacklist``, an unknown candidate is recorded too.
+    steps), ``values`` (value-map scores), ``detection_calls``, ``match_calls`` (the
+    detections matched), and ``calls`` (method names in order). Unlike
+    ``WorldModel.blacklist``, an unknown candidate is recorded too.
     """
 
     def __init__(
@@ -282,8 +286,11 @@ class FakeWorld:
         approach: Sequence[XY] | None = None,
         frontiers: Iterable[Frontier] = (),
         detections: Iterable[Sequence[int]] = (),
+        matches: Iterable[int | BaseException | None] = (),
     ) -> None:
         self._objects = FakeObjects(candidates)
+        self.matches: deque[int | BaseException | None] = deque(matches)
+        self.match_calls: list[Detection] = []
         self.moves: deque[MoveScript] = deque(moves)
         self.turns: deque[Action | None] = deque(turns)
         self.default_approach: list[XY] | None = list(approach) if approach is not None else None
@@ -338,6 +345,18 @@ class FakeWorld:
         self.calls.append("add_detections")
         self.detection_calls.append(list(detections))
         return self.detection_ids.popleft() if self.detection_ids else []
+
+    def match_detection(self, detection: Detection, obs: Observation) -> int | None:
+        """The next scripted match; unscripted: the first candidate of the detection's label."""
+        self.calls.append("match_detection")
+        self.match_calls.append(detection)
+        if self.matches:
+            item = self.matches.popleft()
+            if isinstance(item, BaseException):
+                raise item
+            return item
+        same = self._objects.candidates(detection.label)
+        return same[0].id if same else None
 
     def best_frontier(self, previous: int | None, exclude: Iterable[int] = ()) -> Frontier | None:
         """``previous`` while it is eligible, else the first eligible frontier.
@@ -819,6 +838,7 @@ class FakeQSSR:
 class _Track:
     attempts: int = 0
     moving: bool = False
+    aimed: bool = False
     route: deque[Action] = field(default_factory=deque)
     history: list[tuple[int, VerificationView | None]] = field(default_factory=list)
 
@@ -833,6 +853,11 @@ class FakeAVV:
       best stored view); else ``s`` is the next of ``scores``, or, without a score script,
       the perception port's ``score_sufficiency`` answer. An unanswerable score (a
       ``PerceptionError``, scripted or raised) counts as ``s = 2``. ``s ≥ tau`` is sufficient.
+      As the real AVV (``redetect``, its ``avv.redetect_at_viewpoint``), the first evaluation
+      after a reposition ended re-detects a candidate not in view: the perception port's
+      ``detect`` for the candidate's label; a detection of that label counts as found (the
+      fake has no maps to project it on) and is scored, else the attempt is lost; both are
+      counted in the log's ``redetects`` / ``redetect_hits`` / ``redetect_misses``.
     * :meth:`begin_reposition` takes the next of ``viewpoints`` (a point, a
       :class:`ViewpointChoice`, or ``None``: no valid viewpoint, nothing counted); without a
       viewpoint script every call finds one (on a ring around the candidate); once a given
@@ -854,8 +879,10 @@ class FakeAVV:
         viewpoints: Iterable[XY | ViewpointChoice | None] | None = None,
         route: Sequence[Action] = (Action.MOVE_FORWARD,),
         routes: Iterable[Sequence[Action]] = (),
+        redetect: bool = True,
     ) -> None:
         self.tau = int(tau)
+        self.redetect = bool(redetect)
         self._scored_obs: dict[int, Observation] = {}
         self.scores: deque[int | BaseException] | None = None
         if scores is not None:
@@ -929,12 +956,21 @@ class FakeAVV:
         track = self._track(candidate_id)
         if track.moving:
             return SufficiencyResult(False, None, None, "repositioning")
+        aimed, track.aimed = track.aimed, False
         if track.history and self._scored_obs.get(candidate_id) is obs:  # as the real AVV
             s_prev, v_prev = track.history[-1]
             ok_prev = s_prev >= self.tau
             return SufficiencyResult(ok_prev, s_prev, v_prev if ok_prev else None, "this frame")
         self._scored_obs[candidate_id] = obs
         view = self.current_view(candidate_id, obs)
+        found = ""
+        if view is None and aimed and self.redetect:
+            view, note, error = self._redetect(candidate_id, cand, obs, perception)
+            if view is None:
+                if not track.history:
+                    self._record(candidate_id, 2, self.fallback_view(cand))
+                return SufficiencyResult(False, None, None, note, model_error=error)
+            found = "; re-detected at v*"
         if view is None:
             if not track.history:
                 self._record(candidate_id, 2, self.fallback_view(cand))
@@ -954,7 +990,31 @@ class FakeAVV:
         view.score = s
         self._record(candidate_id, s, view)
         ok = s >= self.tau
-        return SufficiencyResult(ok, s, view if ok else None, f"s = {s} (τ = {self.tau})")
+        note = f"s = {s} (τ = {self.tau}{found})"
+        return SufficiencyResult(ok, s, view if ok else None, note)
+
+    def _redetect(
+        self,
+        candidate_id: int,
+        cand: ObjectCandidate,
+        obs: Observation,
+        perception: PerceptionPort,
+    ) -> tuple[VerificationView | None, str, bool]:
+        entry = self.log(candidate_id)
+        entry.redetects += 1
+        try:
+            detections = perception.detect(obs, [cand.label])
+        except PerceptionError as exc:  # as the real AVV: a miss
+            entry.redetect_misses += 1
+            note = f"re-detection at v* could not be answered ({exc}); candidate not in view"
+            return None, note, True
+        mine = [d for d in detections if d.label == cand.label]
+        if not mine:
+            entry.redetect_misses += 1
+            return None, "candidate not in view (not re-detected at v*)", False
+        entry.redetect_hits += 1
+        best = max(mine, key=lambda d: d.score)
+        return VerificationView(obs, best), "re-detected at v*", False
 
     def attempts(self, candidate_id: int) -> int:
         """Repositions started for a candidate."""
@@ -989,6 +1049,7 @@ class FakeAVV:
         )
         track.attempts += 1
         track.moving = True
+        track.aimed = False
         track.route = deque(self.routes.popleft() if self.routes else self.route)
         self.log(candidate_id).repositions += 1
         self.choices.append(choice)
@@ -1005,6 +1066,7 @@ class FakeAVV:
         if track.route:
             return track.route.popleft()
         track.moving = False
+        track.aimed = True
         return None
 
     def current_view(self, candidate_id: int, obs: Observation) -> VerificationView | None:
