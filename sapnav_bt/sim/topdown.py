@@ -180,6 +180,6 @@ def render_views(raster: WorldRaster, camera: CameraConfig, pose: Pose) -> dict[
     depth_bgr = cv2.applyColorMap(d8, cv2.COLORMAP_TURBO)
     return {
         "rgb": out.rgb,
-        "depth": cv2.cvtColor(depth_bgr, cv2.COLOR_BGR2RGB),
+        "depth": np.asarray(cv2.cvtColor(depth_bgr, cv2.COLOR_BGR2RGB), dtype=np.uint8),
         "instance": instance_palette(out.instance),
     }

@@ -101,8 +101,17 @@ class RoomClassifierParams(_Section):
     beta: float = Field(1.0, ge=0.0, description="weight of room-indicative objects")
     gamma: float = Field(4.0, ge=0.0, description="weight of the seen floor fraction")
     logit_sigma: float = Field(0.5, ge=0.0, description="model noise on each type's logit")
-    second_ratio: float = Field(
-        0.5, ge=0.0, le=1.0, description="also answer the runner-up when p2 ≥ ratio · p1"
+    label_logit: float = Field(
+        3.0,
+        description="a type is also named when its noisy logit reaches this (multi-label answer)",
+    )
+    label_margin: float = Field(
+        3.0,
+        ge=0.0,
+        description="…and is within this many logits of the strongest type (evidence ratio)",
+    )
+    label_scale: float = Field(
+        1.0, gt=0.0, description="logit scale of a named type's stated belief (sigmoid)"
     )
     min_pixel_fraction: float = Field(1.0e-4, ge=0.0, description="smaller objects are ignored")
     lapse_rate: float = Field(0.05, ge=0.0, le=1.0, description="random answer regardless")
@@ -228,7 +237,8 @@ _PERFECT: dict[str, Any] = {
         "beta": 20.0,
         "gamma": 40.0,
         "logit_sigma": 0.0,
-        "second_ratio": 0.5,
+        "label_logit": 60.0,
+        "label_margin": 60.0,
         "lapse_rate": 0.0,
     },
     "region_matcher": {
@@ -272,7 +282,14 @@ _HARD: dict[str, Any] = {
         "fp_poor": 0.35,
         "score_sigma": 0.12,
     },
-    "room_classifier": {"beta": 0.7, "gamma": 3.0, "logit_sigma": 0.8, "lapse_rate": 0.1},
+    "room_classifier": {
+        "beta": 0.7,
+        "gamma": 3.0,
+        "logit_sigma": 0.8,
+        "lapse_rate": 0.1,
+        "label_logit": 2.1,
+        "label_margin": 2.1,
+    },
     "region_matcher": {
         "r_max": 0.85,
         "dist_mid": 3.5,

@@ -147,7 +147,8 @@ class WorldIndex:
     ``detectable`` marks objects and doors; ``cat_index`` is the vocabulary category index
     (-1 for walls, floor, ...); dimensions are ``width`` (across the front), ``depth`` (along
     it) and ``height``; ``group_of_cell`` = ``room * n_types + area type`` (-1 off the floor)
-    and ``group_cells`` its cell counts.
+    and ``group_cells`` its cell counts; ``room_of`` the room index of each instance's centre
+    (-1 off every room, or not an object or door).
     """
 
     raster: WorldRaster
@@ -169,6 +170,7 @@ class WorldIndex:
     group_of_cell: I64
     group_cells: F64
     n_types: int
+    room_of: I64
 
     @classmethod
     def build(cls, raster: WorldRaster) -> WorldIndex:
@@ -231,6 +233,13 @@ class WorldIndex:
         group = np.where((room >= 0) & (area >= 0), room * n_types + area, -1)
         n_groups = max(1, len(house.rooms) * n_types)
         group_cells = np.bincount(group[group >= 0], minlength=n_groups).astype(np.float64)
+        room_of = np.full(n, -1, dtype=np.int64)
+        placed = np.flatnonzero(detectable)
+        if placed.size:
+            r, c = raster.spec.world_to_cell(vals["x"][placed], vals["y"][placed])
+            r, c = np.asarray(r, dtype=np.int64), np.asarray(c, dtype=np.int64)
+            ok_rc = (r >= 0) & (r < raster.spec.rows) & (c >= 0) & (c < raster.spec.cols)
+            room_of[placed[ok_rc]] = raster.room_index[r[ok_rc], c[ok_rc]]
         return cls(
             raster=raster,
             n_ids=n,
@@ -251,12 +260,21 @@ class WorldIndex:
             group_of_cell=group,
             group_cells=group_cells,
             n_types=n_types,
+            room_of=room_of,
         )
 
-    def type_fractions(self, cells: I64) -> F64:
+    @property
+    def n_rooms(self) -> int:
+        """Rooms of the house."""
+        return max(1, self.group_cells.size // max(self.n_types, 1))
+
+    def type_fractions(self, cells: I64, context: F64 | None = None) -> F64:
         """Per room type: the largest fraction of one (room, area) of that type among ``cells``.
 
         ``cells`` are unique flat raster cells seen on the floor (possibly from several views).
+        With ``context`` (a weight per room, see ``ViewEvidence.room_pixels``), each area's
+        fraction is weighted by its room's: a kitchen glimpsed through a doorway is seen in
+        part but fills little of the view.
         """
         out = np.zeros(self.n_types, dtype=np.float64)
         if cells.size == 0:
@@ -269,6 +287,8 @@ class WorldIndex:
         frac = np.divide(
             seen, self.group_cells, out=np.zeros_like(seen), where=self.group_cells > 0
         )
+        if context is not None:
+            frac = frac * np.repeat(context, self.n_types)
         per = frac.reshape(-1, self.n_types)
         return np.asarray(per.max(axis=0), dtype=np.float64)
 
@@ -316,7 +336,8 @@ class ViewEvidence:
     size), ``visible_fraction`` = clip(pixels / full_pixels, 0, 1), ``angle`` (radians between
     the object's front and the direction to the camera; 0 = seen head-on).
     ``floor_cells`` are the unique raster cells of the floor in view; ``floor_uv`` and
-    ``floor_type`` the back-projected floor samples (pixel columns/rows, area type or -1).
+    ``floor_type`` the back-projected floor samples (pixel columns/rows, area type or -1),
+    and ``floor_samples`` the raster cell of each sample inside the raster (repeats kept).
     """
 
     world: WorldIndex
@@ -335,7 +356,24 @@ class ViewEvidence:
     floor_v: I64
     floor_type: I64
     floor_pixels: float
+    floor_samples: I64 = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     _boxes: dict[int, tuple[int, int, int, int]] = field(default_factory=dict)
+
+    def room_pixels(self) -> F64:
+        """Pixels of each room in the view: its objects' and doors' pixels plus its floor's
+        (the floor samples scaled to the floor's pixel count)."""
+        w = self.world
+        out = np.zeros(w.n_rooms, dtype=np.float64)
+        rooms = w.room_of[self.iids]
+        ok = rooms >= 0
+        np.add.at(out, rooms[ok], self.pixels[ok])
+        if self.floor_samples.size:
+            g = w.group_of_cell[self.floor_samples]
+            g = g[g >= 0]
+            if g.size:
+                per = self.floor_pixels / float(self.floor_samples.size)
+                out += per * np.bincount(g // w.n_types, minlength=out.size)[: out.size]
+        return out
 
     @property
     def image_pixels(self) -> int:
@@ -459,6 +497,7 @@ def compute_evidence(
         floor_v=v,
         floor_type=ftype,
         floor_pixels=float(counts[FLOOR_ID]),
+        floor_samples=cells.astype(np.int64),
     )
 
 

@@ -156,10 +156,19 @@ class SimRoomClassifier:
         self.cache = cache or EvidenceCache(self.config.evidence)
 
     def logits(self, views: Sequence[Observation]) -> F64:
-        """Noise-free logits over the vocabulary's room types for these views."""
+        """Noise-free logits over the vocabulary's room types for these views.
+
+        A VLM judges the space the camera is in: every piece of evidence (an object, the
+        fraction of an area's floor seen) counts with the weight of its room in the views —
+        that room's pixels (its objects and floor) over the dominant room's — so a bed
+        glimpsed through a hallway's doorway weighs little.
+        """
         p = self.config.room_classifier
         evs = [self.cache.get(v) for v in views]
         world = evs[0].world
+        pix = np.sum([ev.room_pixels() for ev in evs], axis=0)
+        top = float(pix.max()) if pix.size else 0.0
+        context = pix / top if top > 0.0 else np.ones_like(pix)
         best: dict[int, float] = {}
         for ev in evs:
             ok = ev.pixels >= p.min_pixel_fraction * ev.image_pixels
@@ -171,9 +180,11 @@ class SimRoomClassifier:
         if best:
             ids = np.fromiter(best.keys(), dtype=np.int64)
             vis = np.fromiter(best.values(), dtype=np.float64)
+            rooms = world.room_of[ids]
+            vis = vis * np.where(rooms >= 0, context[np.clip(rooms, 0, None)], 1.0)
             obj_term = vis @ world.indicative[ids]
         cells = np.unique(np.concatenate([ev.floor_cells for ev in evs]))
-        floor_term = world.type_fractions(cells)
+        floor_term = world.type_fractions(cells, context)
         return np.asarray(p.beta * obj_term + p.gamma * floor_term, dtype=np.float64)
 
     def posterior(self, views: Sequence[Observation], rng: np.random.Generator) -> F64:
@@ -183,24 +194,35 @@ class SimRoomClassifier:
         return _softmax(z)
 
     def classify_room(self, views: Sequence[Observation]) -> RoomClassification:
-        """One room type drawn from the posterior, plus the runner-up when it is close."""
+        """Every room type the views show enough evidence of (multi-label), best first.
+
+        The question is the paper's "which room types does this view show?". Each type's
+        evidence ``z_T`` gets its own model noise; the type named first is the one with the
+        highest noisy logit (weak views give weak, often wrong first answers), and every
+        other type whose noisy logit reaches ``label_logit`` is named too, so an
+        open-plan view of a kitchen and a living area answers both. Each named type states its
+        own belief ``sigmoid((s_T − label_logit) / label_scale)``, not a share of one
+        distribution, so two types can both be confident.
+        """
         if not views:
             raise PerceptionError("classify_room needs at least one view")
+        p = self.config.room_classifier
         rng = answer_rng(views[0], "classify_room|" + _views_key(views))
-        post = self.posterior(views, rng)
         types = load_vocabulary().room_types
-        first = int(rng.choice(post.size, p=post))
-        if rng.random() < self.config.room_classifier.lapse_rate:
+        noisy = self.logits(views) + p.logit_sigma * rng.normal(size=len(types))
+        post = _softmax(noisy)
+        first = int(np.argmax(noisy))
+        if rng.random() < p.lapse_rate:
             slip = int(rng.integers(post.size))  # a slip, stated with typical confidence
             return RoomClassification(
                 room_types=(RoomTypeScore(room_type=types[slip], confidence=float(post.max())),)
             )
-        answers = [RoomTypeScore(room_type=types[first], confidence=float(post[first]))]
-        rest = post.copy()
-        rest[first] = -1.0
-        second = int(np.argmax(rest))
-        if post[second] >= self.config.room_classifier.second_ratio * post[first]:
-            answers.append(RoomTypeScore(room_type=types[second], confidence=float(post[second])))
+        belief = 1.0 / (1.0 + np.exp(-(noisy - p.label_logit) / p.label_scale))
+        strong = (noisy >= p.label_logit) & (noisy >= noisy.max() - p.label_margin)
+        named = {first} | {int(i) for i in np.flatnonzero(strong)}
+        answers = [
+            RoomTypeScore(room_type=types[i], confidence=float(belief[i])) for i in sorted(named)
+        ]
         return RoomClassification(room_types=tuple(answers))
 
 
