@@ -116,7 +116,11 @@ _FLOATS = st.floats(allow_nan=True, allow_infinity=True, width=32)
 
 
 def _arrays(dtype: Any) -> st.SearchStrategy[np.ndarray]:
-    elements = _FLOATS if np.dtype(dtype).kind == "f" else None
+    kind, size = np.dtype(dtype).kind, np.dtype(dtype).itemsize
+    # floats drawn at the array's own width (float16 cannot hold every float32)
+    elements = (
+        st.floats(allow_nan=True, allow_infinity=True, width=8 * size) if kind == "f" else None
+    )
     return hnp.arrays(dtype, _SHAPES, elements=elements)
 
 
