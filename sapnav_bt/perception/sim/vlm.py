@@ -187,12 +187,6 @@ class SimRoomClassifier:
         floor_term = world.type_fractions(cells, context)
         return np.asarray(p.beta * obj_term + p.gamma * floor_term, dtype=np.float64)
 
-    def posterior(self, views: Sequence[Observation], rng: np.random.Generator) -> F64:
-        """The posterior over room types with one draw of model noise."""
-        z = self.logits(views)
-        z = z + self.config.room_classifier.logit_sigma * rng.normal(size=z.shape)
-        return _softmax(z)
-
     def classify_room(self, views: Sequence[Observation]) -> RoomClassification:
         """Every room type the views show enough evidence of (multi-label), best first.
 
@@ -210,12 +204,12 @@ class SimRoomClassifier:
         rng = answer_rng(views[0], "classify_room|" + _views_key(views))
         types = load_vocabulary().room_types
         noisy = self.logits(views) + p.logit_sigma * rng.normal(size=len(types))
-        post = _softmax(noisy)
         first = int(np.argmax(noisy))
         if rng.random() < p.lapse_rate:
-            slip = int(rng.integers(post.size))  # a slip, stated with typical confidence
+            slip = int(rng.integers(noisy.size))  # a slip, stated with typical confidence
+            conf = float(_softmax(noisy).max())
             return RoomClassification(
-                room_types=(RoomTypeScore(room_type=types[slip], confidence=float(post.max())),)
+                room_types=(RoomTypeScore(room_type=types[slip], confidence=conf),)
             )
         belief = 1.0 / (1.0 + np.exp(-(noisy - p.label_logit) / p.label_scale))
         strong = (noisy >= p.label_logit) & (noisy >= noisy.max() - p.label_margin)
