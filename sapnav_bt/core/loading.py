@@ -114,10 +114,38 @@ def _expanded_size(root: yaml.Node, source: str, error: ErrorType) -> None:
         depths[key] = depth
 
 
+def _event_depth(text: str, source: str, error: ErrorType) -> None:
+    """Refuse YAML nested more than :data:`MAX_DEPTH` levels, from the parser's event stream.
+
+    PyYAML's parser is a state machine, but its composer builds nodes recursively, so a file
+    nested a few thousand levels deep would raise ``RecursionError`` before
+    :func:`_expanded_size` could see it. Counting collection start/end events first bounds the
+    depth in time linear in the file, without recursion.
+    """
+    depth = 0
+    scanner = yaml.SafeLoader(text)
+    try:
+        while scanner.check_event():
+            event = scanner.get_event()  # type: ignore[no-untyped-call]
+            if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                depth += 1
+                if depth > MAX_DEPTH:
+                    mark = event.start_mark
+                    where = f" (line {mark.line + 1})" if mark is not None else ""
+                    raise _fail(
+                        error, f"nested more than {MAX_DEPTH} levels deep{where}; refused", source
+                    )
+            elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                depth -= 1
+    finally:
+        scanner.dispose()
+
+
 def parse_yaml(text: str, source: str, error: ErrorType = FileFormatError) -> Any:
     """YAML text → data (``SafeLoader``), bounded in expanded size and depth."""
     loader: yaml.SafeLoader | None = None
     try:
+        _event_depth(text, source, error)  # the composer recurses: bound depth before it runs
         loader = yaml.SafeLoader(text)  # the reader rejects control characters here
         node = loader.get_single_node()
         if node is None:

@@ -51,6 +51,14 @@ GRANULARITY_PLACEHOLDER = "{granularity}"
 TREE_PLACEHOLDER = "{tree}"
 
 
+class TreeFilePortError(TreeFileError, TreeError):
+    """A tree file whose leaves need ports or keys its services do not provide.
+
+    Both a :class:`TreeFileError` (the file is wrong, so file loaders' callers catch it) and a
+    :class:`TreeError` (what :func:`~sapnav_bt.trees.validate.validate_tree` raises for a tree
+    built in code)."""
+
+
 # -- loading ------------------------------------------------------------------------------
 def load_tree_file(path: str | Path) -> TreeFile:
     """Read, validate and check a YAML tree file (``yaml.safe_load`` only).
@@ -169,11 +177,23 @@ def _type_check(annotation: Any, value: Any, type_name: str) -> Any:
         return value
 
 
+MAX_TREE_DEPTH = 64
+"""How deep a tree may nest once its subtrees and slots are expanded (py_trees' own trees and
+Nav2's behaviour trees stay under about 15 levels; SAP-Nav's is 9). Deeper files are refused
+before they are built, so no file can exhaust the interpreter's recursion limit."""
+
+MAX_TREE_NODES = 5000
+"""How many behaviours a tree may have once its subtrees are expanded (SAP-Nav has 40). A
+subtree used twice by a subtree used twice … doubles per level; the checker counts the
+expansion from memoised subtree sizes and refuses it before anything is built."""
+
+
 @dataclass
 class _Checker:
     tree_file: TreeFile
     source: str
     stack: list[str] = field(default_factory=list)
+    subtree_span: dict[str, tuple[int, int]] = field(default_factory=dict)
 
     def fail(self, path: str, message: str) -> TreeFileError:
         return TreeFileError(f"{path}: {message}", path=self.source, field=path)
@@ -186,13 +206,11 @@ class _Checker:
                     f"granularity {g.value!r} is not in the file's granularities "
                     f"({', '.join(x.value for x in self.tree_file.granularities)})",
                 )
-        for name, node in self.tree_file.subtrees.items():
-            if node is None:
-                continue
-            self.stack = [name]
-            self.node(node, f"subtrees.{name}")
+        for name in self.tree_file.subtrees:
+            self.stack = []
+            self.subtree(name, f"subtrees.{name}")
         self.stack = []
-        self.node(self.tree_file.root_node, "root")
+        self.node(self.tree_file.root_node, "root", 1)
         if self.tree_file.slots:
             have = tree_slots(self.tree_file)
             for name, node in self.tree_file.slots.items():
@@ -202,26 +220,42 @@ class _Checker:
                         f"the tree has no slot {name!r}; its slots: "
                         f"{', '.join(sorted(have)) or 'none'}",
                     )
-                self.node(node, f"slots.{name}")
+                self.node(node, f"slots.{name}", 1)
 
-    def node(self, node: Node, path: str) -> None:
+    def _bounded(self, path: str, level: int, depth: int, size: int) -> tuple[int, int]:
+        if level - 1 + depth > MAX_TREE_DEPTH:
+            raise self.fail(path, f"the tree nests more than {MAX_TREE_DEPTH} levels deep; refused")
+        if size > MAX_TREE_NODES:
+            raise self.fail(
+                path,
+                f"the tree expands to more than {MAX_TREE_NODES} behaviours once its subtrees "
+                "are expanded; refused",
+            )
+        return depth, size
+
+    def node(self, node: Node, path: str, level: int) -> tuple[int, int]:
+        """Check ``node`` (at nesting ``level``); return (levels it spans, behaviours in it)."""
+        if level > MAX_TREE_DEPTH:
+            raise self.fail(path, f"the tree nests more than {MAX_TREE_DEPTH} levels deep; refused")
         kind = node.kind
         here = f"{path}.{kind}"
+        spans: list[tuple[int, int]] = []
         if node.sequence is not None or node.selector is not None:
             body = node.sequence if node.sequence is not None else node.selector
             assert isinstance(body, CompositeBody)
             for i, child in enumerate(body.children):
-                self.node(child, f"{here}.children[{i}]")
+                spans.append(self.node(child, f"{here}.children[{i}]", level + 1))
         elif node.parallel is not None:
             for i, child in enumerate(node.parallel.children):
-                self.node(child, f"{here}.children[{i}]")
+                spans.append(self.node(child, f"{here}.children[{i}]", level + 1))
         elif node.decorator is not None:
             self.decorator(node, here)
-            self.node(node.decorator.child, f"{here}.child")
+            spans.append(self.node(node.decorator.child, f"{here}.child", level + 1))
         elif node.leaf is not None:
             self.leaf(node, here)
         elif node.subtree is not None:
-            self.subtree(node.subtree, here)
+            depth, size = self.subtree(node.subtree, here)
+            return self._bounded(here, level, depth, size)
         elif node.when is not None:
             for g in node.when.granularity:
                 if g not in self.tree_file.granularities:
@@ -230,15 +264,30 @@ class _Checker:
                         f"granularity {g.value!r} is not one of the file's granularities "
                         f"({', '.join(x.value for x in self.tree_file.granularities)})",
                     )
-            self.node(node.when.node, f"{here}.node")
+            return self.node(node.when.node, f"{here}.node", level)
+        depth = 1 + max((d for d, _ in spans), default=0)
+        size = 1 + sum(n for _, n in spans)
+        return self._bounded(here, level, depth, size)
 
-    def subtree(self, name: str, path: str) -> None:
+    def subtree(self, name: str, path: str) -> tuple[int, int]:
+        """Check the subtree ``name`` once (following its own references, so a cycle through
+        any number of subtrees is found); return (levels it spans, behaviours in it)."""
         if name not in self.tree_file.subtrees:
             choices = ", ".join(self.tree_file.subtrees) or "none defined (add subtrees:)"
             raise self.fail(path, f"unknown subtree {name!r}; choose from {choices}")
         if name in self.stack:
             cycle = " → ".join([*self.stack[self.stack.index(name) :], name])
             raise self.fail(path, f"subtree cycle: {cycle}")
+        if name in self.subtree_span:
+            return self.subtree_span[name]
+        body = self.tree_file.subtrees[name]
+        span = (0, 0)
+        if body is not None:
+            self.stack.append(name)
+            span = self.node(body, f"subtrees.{name}", 1)
+            self.stack.pop()
+        self.subtree_span[name] = span
+        return span
 
     def decorator(self, node: Node, path: str) -> None:
         body = node.decorator
@@ -328,7 +377,10 @@ def check_tree_file(tree_file: TreeFile, source: str = "<tree file>") -> None:
     services = file_services(tree_file)
     for g in tree_file.granularities:
         root = build_from_file(tree_file, g, source=source)
-        validate_tree(root, services(g), source=source)
+        try:
+            validate_tree(root, services(g), source=source)
+        except TreeError as exc:  # a file whose leaves need services it does not ask for
+            raise TreeFilePortError(str(exc), path=source, field="services") from None
 
 
 # -- building -----------------------------------------------------------------------------
