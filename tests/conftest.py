@@ -15,6 +15,34 @@ if os.environ.get("CI"):
     settings.load_profile("ci")
 
 
+# -- run-time counts of what the reliability tests tried (tests/_tally.py) ------------------
+import importlib.util  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+
+def _load_tally() -> object:
+    spec = importlib.util.spec_from_file_location("_tally", Path(__file__).with_name("_tally.py"))
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["_tally"] = module  # test modules `import _tally` (importlib import mode)
+    spec.loader.exec_module(module)
+    return module
+
+
+_tally = sys.modules.get("_tally") or _load_tally()
+
+
+def pytest_terminal_summary(terminalreporter: object) -> None:
+    """Print what the reliability tests tried, as counted while they ran."""
+    lines = _tally.summary_lines()  # type: ignore[attr-defined]
+    if lines:
+        write = terminalreporter.write_line  # type: ignore[attr-defined]
+        write("reliability figures (counted in this run):")
+        for line in lines:
+            write(f"  {line}")
+
+
 # -- loopback HTTP servers for the model-server tests ---------------------------------------
 import threading  # noqa: E402
 from collections.abc import Callable, Iterator  # noqa: E402

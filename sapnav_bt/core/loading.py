@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import json
 import re
-from pathlib import Path
+from pathlib import Path, PurePosixPath, PureWindowsPath
 from typing import Any
 
 import numpy as np
@@ -196,3 +196,53 @@ def load_structured(path: str | Path, error: ErrorType = FileFormatError) -> Any
         raise _fail(error, "unknown extension; use .yaml, .yml or .json", str(p))
     text = read_text(p, error)
     return parse_json(text, str(p), error) if suffix == ".json" else parse_yaml(text, str(p), error)
+
+
+def check_relative_path(
+    name: str, *, path: str | Path, field: str, error: type[FileFormatError] = FileFormatError
+) -> PurePosixPath:
+    """A path named inside a data file, checked to be relative without ``..``.
+
+    Returns it as a POSIX path; raises ``error`` (naming ``path`` and ``field``) for an empty,
+    absolute (POSIX or Windows) or parent-escaping path.
+    """
+    if not name or not name.strip():
+        raise error("empty path", path=str(path), field=field)
+    posix = PurePosixPath(name.replace("\\", "/"))
+    if posix.is_absolute() or PureWindowsPath(name).is_absolute() or PureWindowsPath(name).drive:
+        raise error(
+            f"absolute path {name!r} not allowed: paths must be relative to the folder of "
+            f"{Path(path).name} (the dataset root)",
+            path=str(path),
+            field=field,
+        )
+    if ".." in posix.parts:
+        raise error(
+            f"path {name!r} escapes the dataset root ('..' not allowed)",
+            path=str(path),
+            field=field,
+        )
+    return posix
+
+
+def resolve_within_root(
+    root: str | Path,
+    name: str,
+    *,
+    path: str | Path,
+    field: str,
+    error: type[FileFormatError] = FileFormatError,
+) -> Path:
+    """Resolve ``name`` (from a data file) under ``root``; refuse anything outside it.
+
+    Rejects absolute paths and ``..`` components, and (after resolving symbolic links) any
+    result that is not inside ``root``.
+    """
+    rel = check_relative_path(name, path=path, field=field, error=error)
+    base = Path(root).resolve()
+    target = (base / Path(*rel.parts)).resolve()
+    if not target.is_relative_to(base):
+        raise error(
+            f"path {name!r} resolves outside the dataset root {base}", path=str(path), field=field
+        )
+    return target

@@ -6,14 +6,14 @@ and ``line N`` (JSONL) or ``<key>.N`` (JSON) for the record that is wrong.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
 from .errors import FileFormatError, first_error_field, format_pydantic_error
-from .loading import parse_json, read_text
+from .loading import parse_json, read_text, resolve_within_root
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -86,4 +86,67 @@ def validate_records(
             )
         ids.add(key)
         out.append(item)
+    return out
+
+
+def confine_house_paths(
+    records: Sequence[tuple[str, Any]],
+    items: Sequence[M],
+    error: type[FileFormatError],
+    path: str | Path,
+) -> list[M]:
+    """Check every ``house.path`` of validated ``items`` (episodes, missions) against the
+    dataset root — the folder of the file ``path`` — and attach that root to each reference.
+
+    An absolute path, a ``..`` component or a link that leads outside the root is refused with
+    an ``error`` naming the record; a relative path inside it is kept as written (files stay
+    portable) and read relative to the root when the house is loaded.
+    """
+    root = Path(path).resolve().parent
+    out: list[M] = []
+    for (where, _), item in zip(records, items, strict=True):
+        ref = getattr(item, "house", None)
+        name = getattr(ref, "path", None)
+        if ref is None or name is None:
+            out.append(item)
+            continue
+        resolve_within_root(root, name, path=path, field=f"{where}.house.path", error=error)
+        out.append(item.model_copy(update={"house": ref.with_root(root)}))
+    return out
+
+
+def relative_house_paths(
+    items: Sequence[M], out_path: str | Path, error: type[FileFormatError]
+) -> list[M]:
+    """``items`` with every house file named relative to the folder of ``out_path``, the file
+    they are about to be written to (what :func:`confine_house_paths` reads back).
+
+    A reference with a root (read from a file) is the file ``root/path``; one without is a
+    path as given on the command line, relative to the working directory. A ``path`` that names
+    no existing file and has no root (a Habitat scene id) is written unchanged. A house file
+    outside the output's folder is refused: the file could not be read back.
+    """
+    folder = Path(out_path).resolve().parent
+    out: list[M] = []
+    for item in items:
+        ref = getattr(item, "house", None)
+        name = getattr(ref, "path", None)
+        if ref is None or name is None:
+            out.append(item)
+            continue
+        root = getattr(ref, "root", None)
+        target = (Path(root) / name).resolve() if root is not None else Path(name).resolve()
+        if root is None and not target.is_file():
+            out.append(item)
+            continue
+        if not target.is_relative_to(folder):
+            raise error(
+                f"house file {target} is outside {folder}: episode and mission files name "
+                "their houses relative to their own folder, so write this file into a folder "
+                "that holds the house files (or one above it)",
+                path=str(out_path),
+                field="house.path",
+            )
+        rel = target.relative_to(folder).as_posix()
+        out.append(item.model_copy(update={"house": type(ref)(path=rel).with_root(folder)}))
     return out

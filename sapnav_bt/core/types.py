@@ -13,11 +13,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from enum import IntEnum, StrEnum
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
 from .errors import ObservationError
 
@@ -167,10 +168,17 @@ class Goal(_Frozen):
 
 
 class HouseRef(_Frozen):
-    """Which house an episode runs in: a generator seed or a house file (exactly one)."""
+    """Which house an episode runs in: a generator seed or a house file (exactly one).
+
+    In an episode or mission file, ``path`` is relative to the file's own folder (the dataset
+    root) and may not leave it; the loaders check that and attach the root (:attr:`root`,
+    never read from or written to a file). A reference made in code or from a command-line
+    flag has no root, and its ``path`` is used as given.
+    """
 
     seed: int | None = None
     path: str | None = None
+    _root: str | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _one(self) -> HouseRef:
@@ -178,9 +186,22 @@ class HouseRef(_Frozen):
             raise ValueError("give exactly one of seed or path")
         return self
 
+    @property
+    def root(self) -> str | None:
+        """The dataset root ``path`` is relative to (set by the file loaders), else ``None``."""
+        return self._root
+
+    def with_root(self, root: str | Path) -> HouseRef:
+        """A copy whose ``path`` is read relative to ``root``."""
+        ref = self.model_copy()
+        ref._root = str(root)
+        return ref
+
     def key(self) -> str:
-        """A short stable identifier."""
-        return f"seed:{self.seed}" if self.seed is not None else f"file:{self.path}"
+        """A short stable identifier (the root included, so two datasets never share one)."""
+        if self.seed is not None:
+            return f"seed:{self.seed}"
+        return f"file:{self.path}" if self._root is None else f"file:{self._root}::{self.path}"
 
 
 class Episode(_Frozen):

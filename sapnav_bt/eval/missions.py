@@ -28,7 +28,12 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..core.config import SapNavConfig
 from ..core.errors import FileFormatError, SapNavError
-from ..core.records import read_records, validate_records
+from ..core.records import (
+    confine_house_paths,
+    read_records,
+    relative_house_paths,
+    validate_records,
+)
 from ..core.types import Episode, EpisodeResult, Goal, Granularity, HouseRef, Pose
 from ..trees.agent import NavAgent
 from .metrics import aggregate
@@ -219,6 +224,7 @@ def save_missions(missions: Sequence[Mission], path: str | Path) -> Path:
     suffix = p.suffix.lower()
     if suffix not in (".json", ".jsonl"):
         raise MissionFileError("unknown extension; use .json or .jsonl", path=str(p))
+    missions = relative_house_paths(missions, p, MissionFileError)
     p.parent.mkdir(parents=True, exist_ok=True)
     if suffix == ".jsonl":
         p.write_text("".join(m.model_dump_json() + "\n" for m in missions), encoding="utf-8")
@@ -251,9 +257,10 @@ def load_missions(path: str | Path) -> list[Mission]:
             )
 
     records = read_records(p, "missions", MissionFileError, check_header=header)
-    return validate_records(
+    missions = validate_records(
         records, Mission, lambda m: m.mission_id, MissionFileError, p, "mission_id"
     )
+    return confine_house_paths(records, missions, MissionFileError, p)
 
 
 # -- running ---------------------------------------------------------------------------------

@@ -63,7 +63,16 @@ def default_house_loader(ref: HouseRef) -> House:
         house: House = generate_house(ref.seed)
         return house
     assert ref.path is not None  # HouseRef guarantees exactly one
-    return load_house(ref.path)
+    if ref.root is None:  # made in code or from a flag: the path as given
+        return load_house(ref.path)
+    from ..core.errors import EpisodeFileError
+    from ..core.loading import resolve_within_root
+
+    return load_house(
+        resolve_within_root(
+            ref.root, ref.path, path=ref.root, field="house.path", error=EpisodeFileError
+        )
+    )
 
 
 class SimEnv:

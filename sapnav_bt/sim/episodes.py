@@ -30,7 +30,12 @@ import numpy.typing as npt
 
 from ..core.config import SapNavConfig
 from ..core.errors import EpisodeFileError
-from ..core.records import read_records, validate_records
+from ..core.records import (
+    confine_house_paths,
+    read_records,
+    relative_house_paths,
+    validate_records,
+)
 from ..core.types import AttributeSpec, Episode, Goal, Granularity, HouseRef, Pose
 from .house import House, HouseObject
 from .navgrid import NavGrid
@@ -489,8 +494,14 @@ def region_spec_of(episode: Episode) -> RegionSpec | None:
 
 
 def save_episodes(episodes: Sequence[Episode], path: str | Path) -> Path:
-    """Write episodes as JSON (``{"episodes": [...]}``) or JSON Lines (``.jsonl``)."""
+    """Write episodes as JSON (``{"episodes": [...]}``) or JSON Lines (``.jsonl``).
+
+    House files are written relative to the output's folder
+    (:func:`~sapnav_bt.core.records.relative_house_paths`); one outside it is refused."""
     p = Path(path)
+    if p.suffix.lower() not in (".json", ".jsonl"):
+        raise EpisodeFileError("unknown extension; use .json or .jsonl", path=str(p))
+    episodes = relative_house_paths(episodes, p, EpisodeFileError)
     p.parent.mkdir(parents=True, exist_ok=True)
     if p.suffix.lower() == ".jsonl":
         p.write_text("".join(e.model_dump_json() + "\n" for e in episodes), encoding="utf-8")
@@ -507,11 +518,15 @@ def save_episodes(episodes: Sequence[Episode], path: str | Path) -> Path:
 
 
 def load_episodes(path: str | Path) -> list[Episode]:
-    """Read an episode file written by :func:`save_episodes` (or by hand), validated."""
+    """Read an episode file written by :func:`save_episodes` (or by hand), validated.
+
+    House files are named relative to the episode file's folder and may not leave it
+    (:func:`~sapnav_bt.core.records.confine_house_paths`)."""
     records = read_records(path, "episodes", EpisodeFileError)
-    return validate_records(
+    episodes = validate_records(
         records, Episode, lambda e: e.episode_id, EpisodeFileError, path, "episode_id"
     )
+    return confine_house_paths(records, episodes, EpisodeFileError, path)
 
 
 # -- episodes from a free instruction ------------------------------------------------------

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Any
 
+import _tally  # tests/_tally.py, loaded by the root conftest
 import cv2
 import numpy as np
 
@@ -37,6 +38,20 @@ class Reply:
     expect_images: int | None = None
     echo_auth: bool = False
     """Put the received Authorization header into an error body (a hostile server)."""
+
+
+def _fault_kind(reply: Reply) -> str | None:
+    """What fault a scripted reply is, for the run's tally (``None``: a well-formed answer;
+    off-schema JSON answers are not told apart from good ones here, so they are not counted)."""
+    if reply.status != 200:
+        return f"HTTP {reply.status}"
+    if reply.body is not None:
+        return "malformed or oversized body"
+    if reply.delay_s > 0:
+        return "slow reply"
+    if isinstance(reply.content, str):
+        return "non-JSON or fenced content"
+    return None
 
 
 class FakeOpenAIServer:
@@ -170,6 +185,10 @@ class FakeOpenAIServer:
                 if reply is None:
                     server.problems.append("script exhausted")
                     reply = Reply(status=500, body=b'{"error": {"message": "script exhausted"}}')
+                kind = _fault_kind(reply)
+                if kind is not None:
+                    with server._lock:
+                        _tally.add("server fault", kind)
                 if reply.delay_s:
                     time.sleep(reply.delay_s)
                 if reply.body is not None:

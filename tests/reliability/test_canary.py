@@ -20,6 +20,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from typing import Any
 
+import _tally  # tests/_tally.py, loaded by the root conftest
 import pytest
 
 from sapnav_bt.core.errors import ModelServerError
@@ -45,6 +46,7 @@ class _EchoAuth500(BaseHTTPRequestHandler):
 
     def do_POST(self) -> None:
         type(self).hits += 1
+        _tally.add("server fault", "HTTP 500 echoing the key")
         self.rfile.read(int(self.headers.get("Content-Length", "0")))
         auth = self.headers.get("Authorization", "")
         body = json.dumps({"error": {"message": f"boom; you sent {auth}", "key": auth}}).encode()

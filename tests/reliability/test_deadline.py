@@ -8,6 +8,7 @@ from collections.abc import Callable
 from http.server import BaseHTTPRequestHandler
 from typing import Any
 
+import _tally  # tests/_tally.py, loaded by the root conftest
 import pytest
 
 from sapnav_bt.core.errors import ModelServerError
@@ -20,6 +21,7 @@ class _Trickle(BaseHTTPRequestHandler):
     """Answers 200 with a long body sent one byte every 0.2 s (each read returns in time)."""
 
     def do_POST(self) -> None:
+        _tally.add("server fault", "trickling reply")
         self.rfile.read(int(self.headers.get("Content-Length", "0")))
         self.send_response(200)
         self.send_header("Content-Type", "application/json")

@@ -20,6 +20,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import _tally  # tests/_tally.py, loaded by the root conftest
 import numpy as np
 import pytest
 import yaml
@@ -158,6 +159,7 @@ def _json_dump(data: Any) -> str:
 @FUZZ
 @given(data=mutated(HOUSE))
 def test_fuzz_house_dict(data: Any) -> None:
+    _tally.add("bad input", "house files")
     try:
         house_from_dict(data, source="fuzz.yaml")
     except HouseFileError as exc:
@@ -170,6 +172,7 @@ def test_fuzz_house_dict(data: Any) -> None:
     suffix=st.sampled_from([".yaml", ".json"]),
 )
 def test_fuzz_house_file_text(workdir: Path, text: str, suffix: str) -> None:
+    _tally.add("bad input", "house files")
     path = workdir / f"house{suffix}"
     if suffix == ".json":
         with contextlib.suppress(yaml.YAMLError):
@@ -185,6 +188,7 @@ def test_fuzz_house_file_text(workdir: Path, text: str, suffix: str) -> None:
 @FUZZ
 @given(data=mutated(EPISODES), jsonl=st.booleans())
 def test_fuzz_episode_file_structure(workdir: Path, data: Any, jsonl: bool) -> None:
+    _tally.add("bad input", "episode files")
     if jsonl and isinstance(data, list):
         path = workdir / "eps.jsonl"
         path.write_text("".join(_json_dump(r) + "\n" for r in data), encoding="utf-8")
@@ -203,6 +207,7 @@ def test_fuzz_episode_file_structure(workdir: Path, data: Any, jsonl: bool) -> N
     suffix=st.sampled_from([".json", ".jsonl"]),
 )
 def test_fuzz_episode_file_text(workdir: Path, text: str, suffix: str) -> None:
+    _tally.add("bad input", "episode files")
     path = workdir / f"eps-text{suffix}"
     path.write_text(text, encoding="utf-8")
     try:
@@ -225,6 +230,7 @@ OVON = json.loads(gzip.decompress(OVON_CONTENT.read_bytes()))
 @FUZZ_HEAVY
 @given(data=mutated(LANGMAP, 4))
 def test_fuzz_langmap(workdir: Path, data: Any) -> None:
+    _tally.add("bad input", "LangMap files")
     path = workdir / "langmap" / "annotations" / "00800-TEEsavR23oF.json.gz"
     _gz(path, data)
     try:
@@ -236,6 +242,7 @@ def test_fuzz_langmap(workdir: Path, data: Any) -> None:
 @FUZZ_HEAVY
 @given(data=mutated(OVON, 4))
 def test_fuzz_ovon(workdir: Path, data: Any) -> None:
+    _tally.add("bad input", "HM3D-OVON files")
     path = workdir / "ovon" / "val_unseen" / "content" / "TEEsavR23oF.json.gz"
     _gz(path, data)
     try:
@@ -247,6 +254,7 @@ def test_fuzz_ovon(workdir: Path, data: Any) -> None:
 @FUZZ_HEAVY
 @given(cut=st.integers(0, 4000))
 def test_fuzz_truncated_gzip(workdir: Path, cut: int) -> None:
+    _tally.add("bad input", "truncated gzip files")
     raw = OVON_CONTENT.read_bytes()
     path = workdir / "trunc" / "content" / "TEEsavR23oF.json.gz"
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -261,6 +269,7 @@ def test_fuzz_truncated_gzip(workdir: Path, cut: int) -> None:
 @FUZZ
 @given(data=mutated(TREE, 3))
 def test_fuzz_tree_structure(data: Any) -> None:
+    _tally.add("bad input", "tree files")
     try:
         loads_tree_file(yaml.safe_dump(data), source="fuzz-tree.yaml")
     except TreeFileError as exc:
@@ -270,6 +279,7 @@ def test_fuzz_tree_structure(data: Any) -> None:
 @FUZZ
 @given(text=mutated_text(TREE_TEXT))
 def test_fuzz_tree_text(workdir: Path, text: str) -> None:
+    _tally.add("bad input", "tree files")
     path = workdir / "tree.yaml"
     path.write_text(text, encoding="utf-8")
     try:
@@ -282,6 +292,7 @@ def test_fuzz_tree_text(workdir: Path, text: str) -> None:
 @FUZZ
 @given(data=mutated(CONFIG, 3), as_text=st.booleans())
 def test_fuzz_config(workdir: Path, data: Any, as_text: bool) -> None:
+    _tally.add("bad input", "configs")
     path = workdir / "config.yaml"
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
     try:
@@ -293,6 +304,7 @@ def test_fuzz_config(workdir: Path, data: Any, as_text: bool) -> None:
 @FUZZ
 @given(text=mutated_text(yaml.safe_dump(CONFIG)))
 def test_fuzz_config_text(workdir: Path, text: str) -> None:
+    _tally.add("bad input", "configs")
     path = workdir / "config-text.yaml"
     path.write_text(text, encoding="utf-8")
     try:
@@ -326,6 +338,7 @@ def _arrays(dtype: Any) -> st.SearchStrategy[np.ndarray]:
     pose=st.sampled_from([Pose(x=0.0, y=0.0), None, (0.0, 0.0)]),
 )
 def test_fuzz_observation_validator(rgb: Any, depth: Any, step: int, pose: Any) -> None:
+    _tally.add("bad input", "observations")
     try:
         obs = Observation(rgb=rgb, depth=depth, pose=pose, step=step)
     except ObservationError as exc:

@@ -9,8 +9,11 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
+import _tally  # tests/_tally.py, loaded by the root conftest
 import pytest
 
 
@@ -29,7 +32,11 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs /proc")
-def test_sigterm_ends_the_workers_and_says_how_to_resume(tmp_path: Path) -> None:
+def test_sigterm_ends_the_workers_and_says_how_to_resume(
+    tmp_path: Path,
+    smoke_vlfm_reference: dict[tuple[str, str], str],
+    comparable: Callable[[list[dict[str, Any]]], dict[tuple[str, str], str]],
+) -> None:
     out = tmp_path / "bench"
     cmd = [
         sys.executable, "-m", "sapnav_bt.cli", "bench", "--suite", "smoke",
@@ -46,6 +53,7 @@ def test_sigterm_ends_the_workers_and_says_how_to_resume(tmp_path: Path) -> None
         }
     assert workers, "the bench never started its workers"
     proc.send_signal(signal.SIGTERM)
+    _tally.add("process signal", "SIGTERM mid-run")
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130
     assert "interrupted" in err and "--resume" in err and "Traceback" not in err
@@ -56,3 +64,4 @@ def test_sigterm_ends_the_workers_and_says_how_to_resume(tmp_path: Path) -> None
     assert done.returncode == 0, done.stderr
     records = [json.loads(x) for x in (out / "results.jsonl").read_text().splitlines()]
     assert len({(r["variant"], r["episode_id"]) for r in records}) == len(records) == 8
+    assert comparable(records) == smoke_vlfm_reference  # identical to an uninterrupted run

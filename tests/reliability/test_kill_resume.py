@@ -15,13 +15,14 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import _tally  # tests/_tally.py, loaded by the root conftest
 import pytest
 
-from sapnav_bt.eval.bench import read_results, run_bench
-from sapnav_bt.eval.suites import get_suite, suite_episodes
+from sapnav_bt.eval.bench import read_results
 
 SAPNAV = Path(sys.executable).with_name("sapnav")
 
@@ -57,16 +58,11 @@ def _lines(path: Path) -> int:
         return 0
 
 
-def _comparable(records: list[dict[str, Any]]) -> dict[tuple[str, str], str]:
-    return {
-        (r["variant"], r["episode_id"]): json.dumps(
-            {k: v for k, v in r.items() if k != "wall_time_s"}, sort_keys=True
-        )
-        for r in records
-    }
-
-
-def test_sigkill_mid_run_then_resume_matches_uninterrupted(tmp_path: Path) -> None:
+def test_sigkill_mid_run_then_resume_matches_uninterrupted(
+    tmp_path: Path,
+    smoke_vlfm_reference: dict[tuple[str, str], str],
+    comparable: Callable[[list[dict[str, Any]]], dict[tuple[str, str], str]],
+) -> None:
     killed = tmp_path / "killed"
     results = killed / "results.jsonl"
     proc = subprocess.Popen(
@@ -81,6 +77,7 @@ def test_sigkill_mid_run_then_resume_matches_uninterrupted(tmp_path: Path) -> No
                 pytest.fail("bench wrote fewer than 2 results in 240 s")
             time.sleep(0.05)
         os.kill(proc.pid, signal.SIGKILL)
+        _tally.add("process signal", "SIGKILL mid-run")
         proc.wait(timeout=30)
     finally:
         if proc.poll() is None:
@@ -103,22 +100,6 @@ def test_sigkill_mid_run_then_resume_matches_uninterrupted(tmp_path: Path) -> No
     keys = [(r["variant"], r["episode_id"]) for r in after]
     assert len(keys) == len(set(keys)) == 8, "nothing lost, nothing duplicated"
 
-    # the uninterrupted reference, run exactly as the CLI runs it
-    suite = get_suite("smoke")
-    ref_dir = tmp_path / "ref"
-    episodes = suite_episodes(suite, ref_dir)
-    ref = run_bench(
-        episodes,
-        ["vlfm"],
-        "realistic",
-        ref_dir,
-        config=suite.config(),
-        suite=f"{suite.name}@v{suite.version}",
-        quiet=True,
-        plots=False,
-    )
-    ref_records, bad = read_results(ref.results_path)
-    assert bad == 0
-    assert _comparable(after) == _comparable(ref_records)
+    assert comparable(after) == smoke_vlfm_reference  # the uninterrupted run's records
     summary = json.loads((killed / "summary.json").read_text())
     assert summary["by_variant"]["vlfm"]["all"]["episodes"] == 8

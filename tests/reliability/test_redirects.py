@@ -6,6 +6,7 @@ from collections.abc import Callable
 from http.server import BaseHTTPRequestHandler
 from typing import Any, ClassVar
 
+import _tally  # tests/_tally.py, loaded by the root conftest
 import pytest
 
 from sapnav_bt.core.errors import ModelServerError
@@ -39,6 +40,7 @@ def servers(loopback: Callable[[type], str], monkeypatch: pytest.MonkeyPatch) ->
 
     class _Redirect(BaseHTTPRequestHandler):
         def do_POST(self) -> None:
+            _tally.add("server fault", "redirect (307)")
             self.send_response(307)  # 307 keeps the method and body: the worst case
             self.send_header("Location", f"{target_url}/v1/chat/completions")
             self.end_headers()

@@ -11,6 +11,7 @@ from __future__ import annotations
 import logging
 from typing import Any
 
+import _tally  # tests/_tally.py, loaded by the root conftest
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -138,6 +139,7 @@ def _arrays(dtype: Any) -> st.SearchStrategy[np.ndarray]:
 def test_fuzz_sanitize_raises_only_observation_error(
     rgb: np.ndarray, depth: np.ndarray, jump: float
 ) -> None:
+    _tally.add("bad input", "sensor frames")
     try:
         r, d, rep = sanitize_observation(rgb, depth, Pose(x=jump, y=0.0), P0, 1.0)
     except ObservationError as exc:
@@ -154,6 +156,7 @@ def test_fuzz_sanitize_raises_only_observation_error(
     data=st.data(),
 )
 def test_fuzz_sanitize_matching_frames_always_succeed(shape: tuple[int, int], data: Any) -> None:
+    _tally.add("bad input", "sensor frames")
     depth = data.draw(hnp.arrays(np.float32, shape, elements=_FLOATS))
     rgb = np.zeros((*shape, 3), np.uint8)
     _, d, rep = sanitize_observation(rgb, depth, P0)

@@ -25,11 +25,17 @@ import math
 import zlib
 from collections.abc import Mapping
 from collections.abc import Sequence as SequenceABC
-from pathlib import Path, PurePosixPath, PureWindowsPath
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 from ...core.errors import EpisodeFileError
-from ...core.loading import MAX_BYTES, decode_text, parse_json
+from ...core.loading import (
+    MAX_BYTES,
+    check_relative_path,
+    decode_text,
+    parse_json,
+    resolve_within_root,
+)
 from ...core.types import wrap_angle
 
 log = logging.getLogger(__name__)
@@ -124,43 +130,15 @@ def read_json_gz(path: str | Path) -> Any:
 
 
 def check_relative(name: str, *, path: str | Path, field: str) -> PurePosixPath:
-    """A path named inside a dataset file, checked to be relative without ``..``.
-
-    Returns it as a POSIX path; raises ``EpisodeFileError`` (naming ``path`` and ``field``)
-    for an empty, absolute (POSIX or Windows) or parent-escaping path.
-    """
-    if not name or not name.strip():
-        raise EpisodeFileError("empty path", path=str(path), field=field)
-    posix = PurePosixPath(name.replace("\\", "/"))
-    if posix.is_absolute() or PureWindowsPath(name).is_absolute() or PureWindowsPath(name).drive:
-        raise EpisodeFileError(
-            f"absolute path {name!r} not allowed: paths must be relative to the dataset root",
-            path=str(path),
-            field=field,
-        )
-    if ".." in posix.parts:
-        raise EpisodeFileError(
-            f"path {name!r} escapes the dataset root ('..' not allowed)",
-            path=str(path),
-            field=field,
-        )
-    return posix
+    """A path named inside a dataset file, checked to be relative without ``..``
+    (:func:`sapnav_bt.core.loading.check_relative_path` raising ``EpisodeFileError``)."""
+    return check_relative_path(name, path=path, field=field, error=EpisodeFileError)
 
 
 def resolve_within(root: str | Path, name: str, *, path: str | Path, field: str) -> Path:
-    """Resolve ``name`` (from a dataset file) under ``root``; refuse anything outside it.
-
-    Rejects absolute paths and ``..`` components, and (after resolving symbolic links) any
-    result that is not inside ``root``.
-    """
-    rel = check_relative(name, path=path, field=field)
-    base = Path(root).resolve()
-    target = (base / Path(*rel.parts)).resolve()
-    if not target.is_relative_to(base):
-        raise EpisodeFileError(
-            f"path {name!r} resolves outside the dataset root {base}", path=str(path), field=field
-        )
-    return target
+    """Resolve ``name`` (from a dataset file) under ``root``; refuse anything outside it
+    (:func:`sapnav_bt.core.loading.resolve_within_root` raising ``EpisodeFileError``)."""
+    return resolve_within_root(root, name, path=path, field=field, error=EpisodeFileError)
 
 
 def _join(where: str, key: str | int) -> str:
