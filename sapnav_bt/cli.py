@@ -309,10 +309,20 @@ def _with_perception_flags(cfg: Any, args: argparse.Namespace) -> Any:
     if getattr(args, "vlm_model", None):
         openai["model"] = args.vlm_model
     flags = bool(getattr(args, "vlm_url", None) or getattr(args, "vlm_model", None))
-    if flags and backend != "openai":
-        raise SapNavError("--vlm-url / --vlm-model need --perception openai")
-    cfg = cfg.model_copy(update={"perception": PerceptionConfig(backend=backend, openai=openai)})
-    if backend == "openai":
+    if flags and backend == "sim":
+        raise SapNavError("--vlm-url / --vlm-model need --perception openai (or hf)")
+    if backend == "hf" and not cfg.perception.hf:
+        raise SapNavError(
+            "--perception hf: the config names no real model; add perception.hf "
+            "(detector, masker, scene_encoder, image_text) to the --config file "
+            "(docs/real-models.md)"
+        )
+    cfg = cfg.model_copy(
+        update={
+            "perception": PerceptionConfig(backend=backend, openai=openai, hf=cfg.perception.hf)
+        }
+    )
+    if backend == "openai" or (backend == "hf" and openai):
         from pydantic import ValidationError
 
         from .perception.openai import OpenAIConfig
@@ -626,11 +636,13 @@ def _file_with(suffixes: tuple[str, ...]) -> Any:
 def _perception_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--perception",
-        choices=["sim", "openai"],
+        choices=["sim", "openai", "hf"],
         default=None,
         help="perception backend (default: the config's, else sim); openai sends the VLM "
         "queries and the parser to --vlm-url (the key from the variable named by "
-        "perception.openai.api_key_env, OPENAI_API_KEY by default)",
+        "perception.openai.api_key_env, OPENAI_API_KEY by default); hf runs the real models "
+        "the config's perception.hf names (the hf extra; docs/real-models.md), with the VLM "
+        "queries at --vlm-url when given",
     )
     p.add_argument("--vlm-url", default=None, help="OpenAI-compatible endpoint root (…/v1)")
     p.add_argument("--vlm-model", default=None, help="model name as the server knows it")

@@ -50,7 +50,9 @@ class SpatialQuery(SapNavBehaviour):
     SUCCESS when it does (or at scene / instance level, where there is none); FAILURE with
     ``rejection`` set (reason ``spatial: ...``, for the Blacklist node) when QSSR is sure it
     does not; FAILURE alone when QSSR suspended the candidate (an unsure "no": DetectCandidate
-    skips it until its room's evidence changes);
+    skips it until its room's evidence changes), with ``pending_query`` set when the "no" was
+    unsure because the room's snapshots show too little of it (GoToCandidateRoom then walks into
+    the room, where QSSR takes a coverage snapshot);
     FAILURE with ``pending_query`` set when its room is not known yet (GoToCandidateRoom then
     goes closer). A candidate that stays unknown after the agent went to it is rejected.
     """
@@ -81,7 +83,8 @@ class SpatialQuery(SapNavBehaviour):
             self.bb.set("pending_query", None)
             return Status.SUCCESS
         if verdict.suspended:  # an unsure "no": QSSR asks again when the room's evidence changes
-            self.bb.set("pending_query", None)
+            # a "no" unsure because V_k shows too little of the room: go and look at the rest
+            self.bb.set("pending_query", cid if qssr.needs_views(cid) else None)
             return Status.FAILURE
         if verdict.ok is None and not qssr.investigated(cid):
             self.bb.set("pending_query", cid)
@@ -92,7 +95,8 @@ class SpatialQuery(SapNavBehaviour):
 
 
 class GoToCandidateRoom(SapNavBehaviour):
-    """Walk toward a candidate whose room is not known yet, so QSSR can learn it.
+    """Walk toward a candidate whose room is not known yet, so QSSR can learn it — or whose
+    region "no" waits for views of the rest of its room.
 
     The goal is a navigable point within 1.5 m of the candidate, inside the candidate's
     segmented room when that room exists (so the agent enters it and its first-entry snapshot

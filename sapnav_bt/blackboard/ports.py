@@ -184,6 +184,11 @@ class QSSRPort(Protocol):
         """Whether the agent already went to the candidate to learn its room."""
         ...
 
+    def needs_views(self, candidate_id: int) -> bool:
+        """Whether the candidate's region "no" waits for views of the rest of its room, and
+        the agent has not yet gone to it."""
+        ...
+
     def mark_investigated(self, candidate_id: int) -> None:
         """Record that the agent went to the candidate."""
         ...

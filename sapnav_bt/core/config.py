@@ -208,6 +208,23 @@ class QSSRConfig(_Section):
         ge=0,
         description="how often one candidate may be suspended; the next uncertain 'no' is final",
     )
+    region_no_by_coverage: bool = Field(
+        True,
+        description="weigh a region VQA 'no' by the share of the room V_k shows (a 'no' says "
+        "nothing about the unseen part); false: take the model's confidence as it is",
+    )
+    coverage_snapshots: int = Field(
+        2,
+        ge=0,
+        description="coverage snapshots per room at most: taken, toward the room's unseen part, "
+        "when a region 'no' on a candidate there was suspended for want of coverage",
+    )
+    coverage_snapshot_min_move_m: float = Field(
+        1.0,
+        ge=0.0,
+        description="a coverage snapshot is taken only this far (m) from every earlier "
+        "snapshot of the room (from the same spot it would show the same)",
+    )
 
 
 class AVVConfig(_Section):
@@ -258,13 +275,22 @@ class PerceptionConfig(_Section):
     go to an OpenAI-compatible endpoint described by ``openai`` (the fields of
     ``sapnav_bt.perception.openai.OpenAIConfig``, validated when the run starts); detection,
     the scene encoder and the value map's image–text scorer stay simulated, since the
-    embedded simulator has no pixels a real detector was trained on. Real detectors and
-    encoders (the ``hf`` extra) are wired in Python (docs/real-models.md).
+    embedded simulator has no pixels a real detector was trained on. ``hf``: the real models
+    of the ``hf`` extra named in ``hf`` (``detector`` — GroundingDINO, with an optional SAM
+    ``masker`` —, ``scene_encoder`` — Places365 —, ``image_text`` — CLIP; each the fields of
+    its config in ``sapnav_bt.perception.hf``), loaded from local paths; what ``hf`` does not
+    name stays simulated, and the VLM queries go to ``openai`` when it is set, else stay
+    simulated (docs/real-models.md).
     """
 
-    backend: Literal["sim", "openai"] = "sim"
+    backend: Literal["sim", "openai", "hf"] = "sim"
     openai: dict[str, Any] = Field(
         default_factory=dict, description="OpenAIConfig fields (base_url, model, api_key_env…)"
+    )
+    hf: dict[str, Any] = Field(
+        default_factory=dict,
+        description="real models for backend hf: detector, masker, scene_encoder, image_text "
+        "(each the fields of its sapnav_bt.perception.hf config)",
     )
 
 

@@ -96,6 +96,8 @@ class QueryVerdict:
     room_id: int
     confidence: float = 1.0
     suspended: bool = False
+    stage: str = "room"
+    """Which check decided: ``"room"`` (the room type) or ``"region"`` (the region VQA)."""
 
 
 def _argmax(scores: Mapping[str, float]) -> str:
@@ -350,7 +352,7 @@ class SpatialQuery:
         )
         # a "no" is as sure as the model's no; a weak "yes" below the threshold is an unsure no
         conf = float(match.confidence) if not match.match else 1.0 - float(match.confidence)
-        return QueryVerdict(ok, reason, room_id, confidence=conf if not ok else 1.0)
+        return QueryVerdict(ok, reason, room_id, confidence=conf if not ok else 1.0, stage="region")
 
     def reset(self) -> None:
         """Forget cached answers (a new episode)."""

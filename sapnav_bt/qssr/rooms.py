@@ -28,7 +28,7 @@ import logging
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any, Literal, Protocol
+from typing import Any, Literal, Protocol, get_args
 
 import numpy as np
 import numpy.typing as npt
@@ -41,7 +41,7 @@ from ..perception.answers import RoomClassification
 
 log = logging.getLogger(__name__)
 
-SnapshotReason = Literal["initial", "entry", "expansion"]
+SnapshotReason = Literal["initial", "entry", "expansion", "coverage"]
 Trigger = Literal["entry", "expansion"]
 Vec2Like = tuple[float, float] | Sequence[float] | npt.NDArray[Any]
 IntArray = npt.NDArray[np.int64]
@@ -109,7 +109,7 @@ class Snapshot:
     def __post_init__(self) -> None:
         if not self.frames:
             raise InputError("a snapshot needs at least one frame", field="frames")
-        if self.reason not in ("initial", "entry", "expansion"):
+        if self.reason not in get_args(SnapshotReason):
             raise InputError(f"unknown reason {self.reason!r}", field="reason")
 
 

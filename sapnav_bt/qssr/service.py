@@ -34,6 +34,7 @@ from ..core.vocabulary import load_vocabulary
 from ..mapping.world import WorldModel
 from ..perception.answers import Detection
 from ..perception.protocols import PerceptionPort
+from .coverage import COVERAGE_CELL_STRIDE, covered_cells, no_given_coverage
 from .doors import DoorTracker
 from .field import SubRoomField
 from .query import QueryVerdict, RoomTypeAnswer, SpatialQuery
@@ -131,7 +132,21 @@ class QSSR:
         self._suspended: dict[int, tuple[int, int, int]] = {}
         self._suspensions: dict[int, int] = {}
         self._overturned: set[int] = set()
-        self.stats: dict[str, int] = {"suspended": 0, "requeried": 0, "overturned": 0}
+        self.stats: dict[str, int] = {
+            "suspended": 0,
+            "requeried": 0,
+            "overturned": 0,
+            "coverage_suspended": 0,
+            "coverage_snapshots": 0,
+        }
+        self._intrinsics = intrinsics
+        self._max_depth = float(max_depth)
+        # room id -> (room evidence key, coverage of the room by V_k, unseen cells' centroid)
+        self._coverage: dict[int, tuple[tuple[int, int, int], float, tuple[float, float] | None]]
+        self._coverage = {}
+        self._coverage_candidates: set[int] = set()  # suspended for want of coverage
+        self._rooms_wanting_views: set[int] = set()
+        self._coverage_snaps: dict[int, int] = {}
         self._frames: list[Observation] = []
         self._frame_index = 0
         self._snapshot_room: int | None = None
@@ -144,6 +159,8 @@ class QSSR:
         self._suspended.clear()
         self._suspensions.clear()
         self._overturned.clear()
+        self._coverage_candidates.clear()
+        self._rooms_wanting_views.clear()
         self._frames, self._frame_index, self._snapshot_room = [], 0, None
 
     # -- what the trees ask ------------------------------------------------------------
@@ -181,6 +198,38 @@ class QSSR:
     def suspended(self, candidate_id: int) -> bool:
         """Whether a candidate's uncertain spatial "no" waits for new evidence of its room."""
         return candidate_id in self._suspended
+
+    def needs_views(self, candidate_id: int) -> bool:
+        """Whether a candidate's region "no" was suspended because ``V_k`` shows too little of
+        its room, and the agent has not yet gone to it (GoToCandidateRoom then walks into
+        the room, where a coverage snapshot of its unseen part is taken)."""
+        return candidate_id in self._coverage_candidates and candidate_id not in self._investigated
+
+    def view_coverage(self, room_id: int) -> float:
+        """Share of the room's floor cells inside the view cones of ``V_k``
+        (:func:`sapnav_bt.qssr.coverage.view_coverage`); 0 for an unknown room."""
+        return self._coverage_of(room_id)[0]
+
+    def _coverage_of(self, room_id: int) -> tuple[float, tuple[float, float] | None]:
+        key = self._room_evidence(room_id)
+        hit = self._coverage.get(room_id)
+        if hit is not None and hit[0] == key:
+            return hit[1], hit[2]
+        try:
+            rows, cols = self.segmenter.cells_of(room_id)
+        except KeyError:
+            return 0.0, None
+        stride = COVERAGE_CELL_STRIDE
+        keep = (rows % stride == 0) & (cols % stride == 0)
+        xs, ys = self.world.maps.spec.cell_to_world(rows[keep], cols[keep])
+        views = self.memory.views_of(room_id)
+        seen = covered_cells((xs, ys), views, self._intrinsics, self._max_depth)
+        cov = float(seen.mean()) if seen.size else 1.0
+        unseen = None
+        if seen.size and not seen.all():
+            unseen = (float(xs[~seen].mean()), float(ys[~seen].mean()))
+        self._coverage[room_id] = (key, cov, unseen)
+        return cov, unseen
 
     def _room_evidence(self, room_id: int) -> tuple[int, int, int]:
         try:
@@ -296,7 +345,7 @@ class QSSR:
             rid, room.area_m2, entered=True, has_snapshot=bool(self.memory.record(rid).snapshots)
         )
         if trigger is None:
-            return None
+            return self._coverage_due(rid, pose)
         centroid = None
         if trigger == "expansion":
             rows, cols = self.segmenter.cells_of(rid)
@@ -305,6 +354,30 @@ class QSSR:
         yaws = tuple(self.memory.snapshot_yaws(heading, self._turn))
         log.debug("room %d: %s snapshot due, heading %.0f°", rid, trigger, math.degrees(heading))
         return PendingSnapshot(rid, trigger, heading, yaws)
+
+    def _coverage_due(self, rid: int, pose: Pose) -> PendingSnapshot | None:
+        """A coverage snapshot of room ``rid``, toward its unseen part, when a region "no" on
+        a candidate in it waits for views of the rest of the room (at most
+        ``qssr.coverage_snapshots`` per room, each ``coverage_snapshot_min_move_m`` from every
+        earlier snapshot of the room)."""
+        qc = self.config.qssr
+        if rid not in self._rooms_wanting_views:
+            return None
+        if self._coverage_snaps.get(rid, 0) >= qc.coverage_snapshots:
+            self._rooms_wanting_views.discard(rid)
+            return None
+        for snap in self.memory.record(rid).snapshots:
+            p = snap.frames[0].pose
+            if math.hypot(p.x - pose.x, p.y - pose.y) < qc.coverage_snapshot_min_move_m:
+                return None
+        cov, unseen = self._coverage_of(rid)
+        if unseen is None:
+            self._rooms_wanting_views.discard(rid)
+            return None
+        heading = math.atan2(unseen[1] - pose.y, unseen[0] - pose.x)
+        yaws = tuple(self.memory.snapshot_yaws(heading, self._turn))
+        log.debug("room %d: coverage snapshot due (V_k shows %.0f%%)", rid, 100 * cov)
+        return PendingSnapshot(rid, "coverage", heading, yaws)
 
     # -- snapshots -------------------------------------------------------------------------
     def classify_snapshot(
@@ -351,6 +424,10 @@ class QSSR:
             self.classification_errors += 1
         if reason == "initial":
             self.initial_done = True
+        if reason == "coverage":
+            self._coverage_snaps[room_id] = self._coverage_snaps.get(room_id, 0) + 1
+            self._rooms_wanting_views.discard(room_id)
+            self.stats["coverage_snapshots"] += 1
         if self.pending is not None and self.pending.room_id == room_id:
             self.pending = None
         return self.memory.types_of(room_id)
@@ -379,6 +456,21 @@ class QSSR:
         """
         verdict = self._check(goal, candidate_id, rows, cols, perception)
         qc = self.config.qssr
+        model_confidence = verdict.confidence
+        if (
+            verdict.ok is False
+            and verdict.stage == "region"
+            and qc.region_no_by_coverage
+            and verdict.room_id >= 0
+        ):
+            cov = self.view_coverage(verdict.room_id)
+            sure = no_given_coverage(verdict.confidence, cov)
+            verdict = replace(
+                verdict,
+                confidence=sure,
+                reason=f"{verdict.reason}; V_k shows {cov:.0%} of the room, so the no is "
+                f"{sure:.2f} sure",
+            )
         was_suspended = self._suspensions.get(candidate_id, 0) > 0
         if (
             verdict.ok is False
@@ -390,6 +482,11 @@ class QSSR:
             self._suspensions[candidate_id] = self._suspensions.get(candidate_id, 0) + 1
             self._suspended[candidate_id] = self._room_evidence(verdict.room_id)
             self.stats["suspended"] += 1
+            if verdict.stage == "region" and model_confidence >= qc.reject_min_confidence:
+                # sure about what it saw, unsure about the room: look at the rest of it
+                self._coverage_candidates.add(candidate_id)
+                self._rooms_wanting_views.add(verdict.room_id)
+                self.stats["coverage_suspended"] += 1
             verdict = replace(
                 verdict,
                 suspended=True,

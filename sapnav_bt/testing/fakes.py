@@ -714,6 +714,7 @@ class FakeQSSR:
         self.checks: list[int] = []
         self.room_type_calls: list[int] = []
         self.suspended_ids: set[int] = set()
+        self.needs_views_ids: set[int] = set()
         self.candidate_room = -1
         self.room_points: dict[int, list[tuple[float, float]]] = {}
         self.snapshot_calls: list[tuple[int, int]] = []
@@ -824,6 +825,11 @@ class FakeQSSR:
     def investigated(self, candidate_id: int) -> bool:
         """Whether the agent already went to the candidate."""
         return candidate_id in self.investigated_ids
+
+    def needs_views(self, candidate_id: int) -> bool:
+        """Whether the candidate is in ``needs_views_ids`` (set by a test) and not yet
+        investigated."""
+        return candidate_id in self.needs_views_ids and candidate_id not in self.investigated_ids
 
     def mark_investigated(self, candidate_id: int) -> None:
         """Record that the agent went to the candidate."""

@@ -505,3 +505,79 @@ def test_package_import_does_not_import_transformers() -> None:
         "assert h.SamMaskerConfig.__name__ == 'SamMaskerConfig'"
     )
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+# -- the hf backend from the command line ----------------------------------------------------
+def test_sapnav_run_with_the_hf_backend_end_to_end(
+    tmp_path: Path,
+    gdino_dir: Path,
+    clip_dir: Path,
+    places_files: tuple[Path, Path],
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """``sapnav run --perception hf`` builds GroundingDINO, CLIP and Places365 from the config's
+    ``perception.hf`` and runs an episode with them (the tiny random models find nothing real,
+    but every step goes through their pre- and post-processing)."""
+    import yaml
+
+    from sapnav_bt.cli import main
+    from sapnav_bt.core.config import SapNavConfig
+    from sapnav_bt.perception.factory import make_perception
+
+    weights, categories = places_files
+    cfg = {
+        "camera": {"width": 160, "height": 120},
+        "agent": {"max_steps": 6},
+        "perception": {
+            "hf": {
+                "detector": {"model_path": str(gdino_dir), "device": "cpu"},
+                "image_text": {"model_path": str(clip_dir), "device": "cpu"},
+                "scene_encoder": {
+                    "weights_path": str(weights),
+                    "categories_path": str(categories),
+                    "device": "cpu",
+                },
+            }
+        },
+    }
+    path = tmp_path / "hf.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    suite = make_perception(
+        SapNavConfig.from_dict({**cfg, "perception": {**cfg["perception"], "backend": "hf"}})
+    )
+    assert isinstance(suite.detector, GroundingDinoDetector)
+    assert isinstance(suite.image_text, ClipImageTextScorer)
+    assert isinstance(suite.scene_encoder, Places365Encoder)
+    args = ["run", "--tree", "vlfm", "--house", "0", "--config", str(path)]
+    assert main([*args, "--perception", "hf", "--instruction", "find the bed"]) == 0
+    assert "find the bed" in capsys.readouterr().out
+
+
+def test_hf_backend_errors_name_the_field(tmp_path: Path, gdino_dir: Path) -> None:
+    from sapnav_bt.core.config import SapNavConfig
+    from sapnav_bt.core.errors import ConfigError
+    from sapnav_bt.perception.factory import make_perception
+
+    def build(hf: dict[str, Any]) -> Any:
+        return make_perception(SapNavConfig.from_dict({"perception": {"backend": "hf", "hf": hf}}))
+
+    with pytest.raises(ConfigError, match="at least one of detector"):
+        build({})
+    with pytest.raises(ConfigError, match=r"unknown part.*segmenter"):
+        build({"segmenter": {}})
+    with pytest.raises(ConfigError, match=r"perception.hf.detector: .*box_threshold"):
+        build({"detector": {"model_path": str(gdino_dir), "box_threshold": 3}})
+    with pytest.raises(ConfigError, match="masker: SAM masks the boxes of a detector"):
+        build({"masker": {"model_path": str(gdino_dir)}})
+    with pytest.raises(SapNavError, match=r"names the path|not found|does not exist"):
+        build({"detector": {"model_path": str(tmp_path / "missing")}})
+
+
+def test_perception_hf_flag_without_models_is_a_one_line_error(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from sapnav_bt.cli import main
+
+    assert main(["run", "--house", "0", "--perception", "hf", "--instruction", "find a bed"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "perception.hf" in err[0]

@@ -53,7 +53,11 @@ def test_an_unsure_no_suspends_until_the_room_changes_then_can_be_overturned() -
     assert not q.suspended(7)
     second = _ask(q)
     assert second.ok is True and not second.suspended
-    assert q.stats == {"suspended": 1, "requeried": 1, "overturned": 1}
+    assert {k: q.stats[k] for k in ("suspended", "requeried", "overturned")} == {
+        "suspended": 1,
+        "requeried": 1,
+        "overturned": 1,
+    }
 
 
 def test_a_sure_no_is_final() -> None:

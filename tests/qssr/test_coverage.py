@@ -1,0 +1,161 @@
+"""A region VQA "no" is only as sure as ``V_k`` is complete: it is weighed by the share of the
+room the snapshot frames show, a "no" unsure for that reason sends the agent to look at the
+rest of the room (a coverage snapshot), and a "no" from views of the whole room stays final."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from py_trees.common import Status
+
+from sapnav_bt.behaviours.qssr_leaves import SpatialQuery
+from sapnav_bt.core.config import SapNavConfig
+from sapnav_bt.core.types import Goal, Granularity, Intrinsics, Observation, Pose
+from sapnav_bt.mapping.world import WorldModel
+from sapnav_bt.qssr.coverage import covered_cells, no_given_coverage, view_coverage
+from sapnav_bt.qssr.query import QueryVerdict
+from sapnav_bt.qssr.service import QSSR
+from sapnav_bt.testing import FakePerception, FakeQSSR, FakeWorld, LeafHarness, make_candidate
+
+K = Intrinsics(width=64, height=48, hfov_deg=90.0)
+CFG = SapNavConfig()
+GOAL = Goal(
+    granularity=Granularity.REGION,
+    category="plant",
+    room_type="bedroom",
+    region_description="a blue bed",
+)
+
+
+def _view(x: float, y: float, yaw: float, depth_m: float) -> Observation:
+    return Observation(
+        rgb=np.zeros((48, 64, 3), np.uint8),
+        depth=np.full((48, 64), depth_m, np.float32),
+        pose=Pose(x=x, y=y, yaw=yaw),
+    )
+
+
+def test_cells_in_the_cone_and_in_range_are_covered() -> None:
+    xs = np.array([2.0, 4.0, -2.0, 2.0, 2.0])
+    ys = np.array([0.0, 0.0, 0.0, 1.9, 2.1])  # ahead, beyond the wall, behind, inside, outside
+    seen = covered_cells((xs, ys), [_view(0, 0, 0.0, 3.0)], K, 5.0)
+    assert seen.tolist() == [True, False, False, True, False]
+    # turning the camera round covers what was behind it
+    both = covered_cells((xs, ys), [_view(0, 0, 0.0, 3.0), _view(0, 0, math.pi, 3.0)], K, 5.0)
+    assert both.tolist() == [True, False, True, True, False]
+
+
+def test_no_valid_depth_covers_nothing_and_no_cells_are_fully_covered() -> None:
+    xs, ys = np.array([1.0]), np.array([0.0])
+    assert view_coverage((xs, ys), [_view(0, 0, 0.0, 0.0)], K, 5.0) == 0.0
+    assert view_coverage((np.array([]), np.array([])), [], K, 5.0) == 1.0
+
+
+@pytest.mark.parametrize("q", [0.6, 0.9, 0.99])
+def test_the_sureness_of_a_no_runs_from_a_coin_flip_to_the_model_confidence(q: float) -> None:
+    assert no_given_coverage(q, 1.0) == pytest.approx(q)
+    assert no_given_coverage(q, 0.0) == pytest.approx(0.5)
+    values = [no_given_coverage(q, c) for c in np.linspace(0, 1, 11)]
+    assert all(a <= b + 1e-12 for a, b in itertools.pairwise(values))
+
+
+def test_with_the_default_threshold_a_confident_no_needs_three_quarters_of_the_room() -> None:
+    t = CFG.qssr.reject_min_confidence
+    assert no_given_coverage(0.9, 0.74) < t <= no_given_coverage(0.9, 0.76)
+
+
+def _qssr(answers: list[QueryVerdict], coverage: float, config: SapNavConfig = CFG) -> QSSR:
+    world = WorldModel(config, K, 0.88, (0.5, 5.0), Pose(x=0.0, y=0.0, yaw=0.0))
+    q = QSSR(config, world, K, 0.88, 5.0)
+    script = list(answers)
+    q._check = lambda *a, **kw: script.pop(0)  # type: ignore[method-assign]
+    q._coverage_of = lambda room_id: (coverage, (3.0, 4.0))  # type: ignore[method-assign]
+    return q
+
+
+def _region_no(conf: float = 0.9, room: int = 3) -> QueryVerdict:
+    return QueryVerdict(
+        False, "region does not match 'a blue bed'", room, confidence=conf, stage="region"
+    )
+
+
+def _ask(q: QSSR, cid: int = 7) -> QueryVerdict:
+    return q.check(GOAL, cid, np.array([1]), np.array([1]), FakePerception())
+
+
+def test_a_confident_no_from_part_of_the_room_is_suspended_and_asks_for_views() -> None:
+    q = _qssr([_region_no(0.9)], coverage=0.4)
+    v = _ask(q)
+    assert v.ok is False and v.suspended and "V_k shows 40% of the room" in v.reason
+    assert v.confidence == pytest.approx(no_given_coverage(0.9, 0.4))
+    assert q.needs_views(7) and q.stats["coverage_suspended"] == 1
+    # in the room, away from its earlier snapshots: a snapshot toward the unseen part is due
+    due = q._coverage_due(3, Pose(x=0.0, y=0.0, yaw=0.0))
+    assert due is not None and due.reason == "coverage"
+    assert due.heading == pytest.approx(math.atan2(4.0, 3.0))
+    q.mark_investigated(7)
+    assert not q.needs_views(7)
+
+
+def test_a_no_from_views_of_the_whole_room_is_final() -> None:
+    q = _qssr([_region_no(0.9)], coverage=1.0)
+    v = _ask(q)
+    assert v.ok is False and not v.suspended and not q.needs_views(7)
+
+
+def test_room_type_noes_are_not_weighed_by_coverage() -> None:
+    no = QueryVerdict(False, "room type 'kitchen' ≠ 'bedroom'", 3, confidence=0.9)
+    v = _qssr([no], coverage=0.1).check(GOAL, 7, np.array([1]), np.array([1]), FakePerception())
+    assert v.confidence == pytest.approx(0.9) and not v.suspended
+
+
+def test_weighing_can_be_switched_off() -> None:
+    cfg = SapNavConfig.from_dict({"qssr": {"region_no_by_coverage": False}})
+    v = _qssr([_region_no(0.9)], coverage=0.1, config=cfg).check(
+        GOAL, 7, np.array([1]), np.array([1]), FakePerception()
+    )
+    assert not v.suspended and v.confidence == pytest.approx(0.9)
+
+
+def test_coverage_snapshots_are_bounded_per_room() -> None:
+    q = _qssr([_region_no(0.9)], coverage=0.4)
+    _ask(q)
+    frames = [_view(float(i), 0.0, 0.0, 3.0) for i in range(5)]
+    for i in range(CFG.qssr.coverage_snapshots):
+        q._rooms_wanting_views.add(3)
+        pose = Pose(x=10.0 * (i + 1), y=0.0, yaw=0.0)  # far from every earlier snapshot
+        assert q._coverage_due(3, pose) is not None
+        q.classify_snapshot(3, frames, "coverage", 0.0, FakePerception(rooms=["bedroom"]))
+    q._rooms_wanting_views.add(3)
+    assert q._coverage_due(3, Pose(x=99.0, y=0.0, yaw=0.0)) is None
+    assert q.stats["coverage_snapshots"] == CFG.qssr.coverage_snapshots
+
+
+def test_no_coverage_snapshot_from_where_a_snapshot_was_taken() -> None:
+    q = _qssr([_region_no(0.9)], coverage=0.4)
+    _ask(q)
+    q.classify_snapshot(
+        3, [_view(0.0, 0.0, 0.0, 3.0)], "entry", 0.0, FakePerception(rooms=["bedroom"])
+    )
+    q._rooms_wanting_views.add(3)
+    assert q._coverage_due(3, Pose(x=0.5, y=0.0, yaw=0.0)) is None
+    assert q._coverage_due(3, Pose(x=1.5, y=0.0, yaw=0.0)) is not None
+
+
+def test_the_leaf_sends_the_agent_to_a_candidate_that_needs_views() -> None:
+    world = FakeWorld(make_candidate(7))
+    qssr = FakeQSSR(verdicts=[QueryVerdict(False, "unsure", 3, confidence=0.6, suspended=True)] * 2)
+    qssr.needs_views_ids.add(7)
+    with LeafHarness(
+        SpatialQuery(), goal=GOAL, candidate=7, world=world, qssr=qssr, perception=FakePerception()
+    ) as h:
+        assert h.tick() == Status.FAILURE
+        assert h.get("rejection") is None and h.get("pending_query") == 7
+    qssr.investigated_ids.add(7)  # it went there once: no second walk
+    with LeafHarness(
+        SpatialQuery(), goal=GOAL, candidate=7, world=world, qssr=qssr, perception=FakePerception()
+    ) as h:
+        assert h.tick() == Status.FAILURE and h.get("pending_query") is None
