@@ -25,6 +25,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
+import numpy as np
 import numpy.typing as npt
 
 from ..core.config import SapNavConfig
@@ -81,6 +82,8 @@ class PendingSnapshot:
     reason: str
     heading: float
     yaws: tuple[float, ...]
+    for_candidate: int | None = None
+    """The candidate a coverage snapshot looks for (its region "no" waits for new views)."""
 
 
 class QSSR:
@@ -144,9 +147,10 @@ class QSSR:
         # room id -> (room evidence key, coverage of the room by V_k, unseen cells' centroid)
         self._coverage: dict[int, tuple[tuple[int, int, int], float, tuple[float, float] | None]]
         self._coverage = {}
-        self._coverage_candidates: set[int] = set()  # suspended for want of coverage
-        self._rooms_wanting_views: set[int] = set()
-        self._coverage_snaps: dict[int, int] = {}
+        # candidate -> (room id, snapshot-record version) of its last region suspension: an
+        # unsure region "no" that waits for a new look at the candidate's surroundings
+        self._look: dict[int, tuple[int, int]] = {}
+        self._looks_taken: dict[int, int] = {}
         self._frames: list[Observation] = []
         self._frame_index = 0
         self._snapshot_room: int | None = None
@@ -159,8 +163,8 @@ class QSSR:
         self._suspended.clear()
         self._suspensions.clear()
         self._overturned.clear()
-        self._coverage_candidates.clear()
-        self._rooms_wanting_views.clear()
+        self._look.clear()
+        self._looks_taken.clear()
         self._frames, self._frame_index, self._snapshot_room = [], 0, None
 
     # -- what the trees ask ------------------------------------------------------------
@@ -200,10 +204,14 @@ class QSSR:
         return candidate_id in self._suspended
 
     def needs_views(self, candidate_id: int) -> bool:
-        """Whether a candidate's region "no" was suspended because ``V_k`` shows too little of
-        its room, and the agent has not yet gone to it (GoToCandidateRoom then walks into
-        the room, where a coverage snapshot of its unseen part is taken)."""
-        return candidate_id in self._coverage_candidates and candidate_id not in self._investigated
+        """Whether a candidate's unsure region "no" waits for a new look at its surroundings and
+        the agent has not yet gone to it (GoToCandidateRoom then walks to it, and a coverage
+        snapshot is taken there)."""
+        return (
+            candidate_id in self._look
+            and candidate_id in self._suspended
+            and candidate_id not in self._investigated
+        )
 
     def view_coverage(self, room_id: int) -> float:
         """Share of the room's floor cells inside the view cones of ``V_k``
@@ -241,9 +249,15 @@ class QSSR:
 
     def _release_suspensions(self) -> None:
         """Suspended candidates whose room changed (a new snapshot, a door that re-cut it,
-        growth) are queried again."""
+        growth) or that now lie in another room are queried again."""
         for cid, at in list(self._suspended.items()):
-            if self._room_evidence(at[0]) != at:
+            moved = False
+            if at[0] >= 0 and self.variant.segmentation:
+                cand = self.world.objects.get(cid)
+                if cand is not None:
+                    now = self.room_of(cand.rows, cand.cols)
+                    moved = now >= 0 and now != at[0]
+            if moved or self._room_evidence(at[0]) != at:
                 del self._suspended[cid]
                 self.stats["requeried"] += 1
                 log.debug("candidate %d: room %d changed, spatial query again", cid, at[0])
@@ -356,28 +370,44 @@ class QSSR:
         return PendingSnapshot(rid, trigger, heading, yaws)
 
     def _coverage_due(self, rid: int, pose: Pose) -> PendingSnapshot | None:
-        """A coverage snapshot of room ``rid``, toward its unseen part, when a region "no" on
-        a candidate in it waits for views of the rest of the room (at most
-        ``qssr.coverage_snapshots`` per room, each ``coverage_snapshot_min_move_m`` from every
-        earlier snapshot of the room)."""
+        """A coverage snapshot when a candidate's unsure region "no" waits for a new look and
+        the agent is in the candidate's room or within 2.5 m of it, at least
+        ``qssr.coverage_snapshot_min_move_m`` from every earlier snapshot of the room it is in
+        (from the same spot it would show the same): centred on the room's unseen part while
+        ``V_k`` shows less than three quarters of the room, else on the candidate. At most
+        ``qssr.coverage_snapshots`` per candidate."""
         qc = self.config.qssr
-        if rid not in self._rooms_wanting_views:
-            return None
-        if self._coverage_snaps.get(rid, 0) >= qc.coverage_snapshots:
-            self._rooms_wanting_views.discard(rid)
-            return None
-        for snap in self.memory.record(rid).snapshots:
-            p = snap.frames[0].pose
-            if math.hypot(p.x - pose.x, p.y - pose.y) < qc.coverage_snapshot_min_move_m:
-                return None
-        cov, unseen = self._coverage_of(rid)
-        if unseen is None:
-            self._rooms_wanting_views.discard(rid)
-            return None
-        heading = math.atan2(unseen[1] - pose.y, unseen[0] - pose.x)
-        yaws = tuple(self.memory.snapshot_yaws(heading, self._turn))
-        log.debug("room %d: coverage snapshot due (V_k shows %.0f%%)", rid, 100 * cov)
-        return PendingSnapshot(rid, "coverage", heading, yaws)
+        for cid, (room_at, _) in list(self._look.items()):
+            if cid not in self._suspended:
+                continue
+            if self._looks_taken.get(cid, 0) >= qc.coverage_snapshots:
+                continue
+            cand = self.world.objects.get(cid)
+            if cand is None:
+                continue
+            cx, cy = float(cand.centre[0]), float(cand.centre[1])
+            near = math.hypot(cx - pose.x, cy - pose.y) <= 2.5
+            if rid != room_at and not near:
+                continue
+            too_close = any(
+                math.hypot(s.frames[0].pose.x - pose.x, s.frames[0].pose.y - pose.y)
+                < qc.coverage_snapshot_min_move_m
+                for s in self.memory.record(rid).snapshots
+            )
+            if too_close:
+                continue
+            cov, unseen = self._coverage_of(rid)
+            target = unseen if (cov < 0.75 and unseen is not None) else (cx, cy)
+            heading = math.atan2(target[1] - pose.y, target[0] - pose.x)
+            yaws = tuple(self.memory.snapshot_yaws(heading, self._turn))
+            log.debug(
+                "room %d: coverage snapshot for candidate %d (V_k shows %.0f%%)",
+                rid,
+                cid,
+                100 * cov,
+            )
+            return PendingSnapshot(rid, "coverage", heading, yaws, for_candidate=cid)
+        return None
 
     # -- snapshots -------------------------------------------------------------------------
     def classify_snapshot(
@@ -425,8 +455,9 @@ class QSSR:
         if reason == "initial":
             self.initial_done = True
         if reason == "coverage":
-            self._coverage_snaps[room_id] = self._coverage_snaps.get(room_id, 0) + 1
-            self._rooms_wanting_views.discard(room_id)
+            cid = self.pending.for_candidate if self.pending is not None else None
+            if cid is not None:
+                self._looks_taken[cid] = self._looks_taken.get(cid, 0) + 1
             self.stats["coverage_snapshots"] += 1
         if self.pending is not None and self.pending.room_id == room_id:
             self.pending = None
@@ -437,6 +468,33 @@ class QSSR:
         return self.last_update.current_room if self.last_update is not None else None
 
     # -- queries -----------------------------------------------------------------------
+    def _record_version(self, room_id: int) -> int:
+        return self.memory.record(room_id).version if room_id in self.memory else -1
+
+    def _weigh_by_coverage(
+        self, verdict: QueryVerdict, rows: npt.ArrayLike, cols: npt.ArrayLike
+    ) -> QueryVerdict:
+        """A region "no" made as sure as ``V_k`` is complete (:func:`no_given_coverage`): the
+        share of the room the frames show, halved when no frame shows the candidate itself
+        (then the snapshots may be of another room than the candidate's: even odds)."""
+        cov = self.view_coverage(verdict.room_id)
+        r = np.asarray(rows, dtype=np.int64).ravel()
+        c = np.asarray(cols, dtype=np.int64).ravel()
+        views = self.memory.views_of(verdict.room_id)
+        seen = False
+        if r.size and views:
+            xs, ys = self.world.maps.spec.cell_to_world(r, c)
+            seen = bool(covered_cells((xs, ys), views, self._intrinsics, self._max_depth).any())
+        c_eff = cov if seen else 0.5 * cov
+        sure = no_given_coverage(verdict.confidence, c_eff)
+        shown = "shows the candidate" if seen else "never shows the candidate"
+        return replace(
+            verdict,
+            confidence=sure,
+            reason=f"{verdict.reason}; V_k shows {cov:.0%} of the room and {shown}, so the "
+            f"no is {sure:.2f} sure",
+        )
+
     def check(
         self,
         goal: Goal,
@@ -457,36 +515,31 @@ class QSSR:
         verdict = self._check(goal, candidate_id, rows, cols, perception)
         qc = self.config.qssr
         model_confidence = verdict.confidence
-        if (
-            verdict.ok is False
-            and verdict.stage == "region"
-            and qc.region_no_by_coverage
-            and verdict.room_id >= 0
-        ):
-            cov = self.view_coverage(verdict.room_id)
-            sure = no_given_coverage(verdict.confidence, cov)
-            verdict = replace(
-                verdict,
-                confidence=sure,
-                reason=f"{verdict.reason}; V_k shows {cov:.0%} of the room, so the no is "
-                f"{sure:.2f} sure",
-            )
+        region_no = verdict.ok is False and verdict.stage == "region" and verdict.room_id >= 0
+        if region_no and qc.region_no_by_coverage:
+            verdict = self._weigh_by_coverage(verdict, rows, cols)
         was_suspended = self._suspensions.get(candidate_id, 0) > 0
+        evidence = (verdict.room_id, self._record_version(verdict.room_id))
+        # asked again on the very views it was suspended on (only the map around it changed):
+        # no new evidence, so no new answer to count against the candidate
+        same_views = region_no and self._look.get(candidate_id) == evidence
+        used = self._suspensions.get(candidate_id, 0)
         if (
             verdict.ok is False
             and self.variant.segmentation
             and verdict.room_id >= 0
             and verdict.confidence < qc.reject_min_confidence
-            and self._suspensions.get(candidate_id, 0) < qc.max_suspensions
+            and (same_views or used < qc.max_suspensions)
         ):
-            self._suspensions[candidate_id] = self._suspensions.get(candidate_id, 0) + 1
+            if not same_views:
+                self._suspensions[candidate_id] = used + 1
+                self.stats["suspended"] += 1
             self._suspended[candidate_id] = self._room_evidence(verdict.room_id)
-            self.stats["suspended"] += 1
-            if verdict.stage == "region" and model_confidence >= qc.reject_min_confidence:
-                # sure about what it saw, unsure about the room: look at the rest of it
-                self._coverage_candidates.add(candidate_id)
-                self._rooms_wanting_views.add(verdict.room_id)
-                self.stats["coverage_suspended"] += 1
+            if region_no:
+                # an unsure region answer: look at the candidate's surroundings again
+                if model_confidence >= qc.reject_min_confidence and not same_views:
+                    self.stats["coverage_suspended"] += 1  # sure of what it saw, not the room
+                self._look[candidate_id] = evidence
             verdict = replace(
                 verdict,
                 suspended=True,

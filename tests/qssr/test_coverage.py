@@ -76,6 +76,19 @@ def _qssr(answers: list[QueryVerdict], coverage: float, config: SapNavConfig = C
     return q
 
 
+class _Cand:
+    """What QSSR reads of a candidate: its footprint and centre."""
+
+    def __init__(self, x: float, y: float) -> None:
+        self.rows, self.cols = np.array([1]), np.array([1])
+        self.centre = (x, y)
+
+
+def _place(q: QSSR, cid: int, x: float, y: float) -> None:
+    cands = {cid: _Cand(x, y)}
+    q.world.objects.get = cands.get  # type: ignore[method-assign,assignment]
+
+
 def _region_no(conf: float = 0.9, room: int = 3) -> QueryVerdict:
     return QueryVerdict(
         False, "region does not match 'a blue bed'", room, confidence=conf, stage="region"
@@ -88,22 +101,32 @@ def _ask(q: QSSR, cid: int = 7) -> QueryVerdict:
 
 def test_a_confident_no_from_part_of_the_room_is_suspended_and_asks_for_views() -> None:
     q = _qssr([_region_no(0.9)], coverage=0.4)
+    _place(q, 7, 3.0, 4.0)
     v = _ask(q)
     assert v.ok is False and v.suspended and "V_k shows 40% of the room" in v.reason
-    assert v.confidence == pytest.approx(no_given_coverage(0.9, 0.4))
+    # no frame shows the candidate (no views at all here): the coverage counts half
+    assert v.confidence == pytest.approx(no_given_coverage(0.9, 0.2))
     assert q.needs_views(7) and q.stats["coverage_suspended"] == 1
     # in the room, away from its earlier snapshots: a snapshot toward the unseen part is due
     due = q._coverage_due(3, Pose(x=0.0, y=0.0, yaw=0.0))
-    assert due is not None and due.reason == "coverage"
+    assert due is not None and due.reason == "coverage" and due.for_candidate == 7
     assert due.heading == pytest.approx(math.atan2(4.0, 3.0))
     q.mark_investigated(7)
     assert not q.needs_views(7)
 
 
-def test_a_no_from_views_of_the_whole_room_is_final() -> None:
+def test_a_no_from_views_of_the_whole_room_and_the_candidate_is_final() -> None:
     q = _qssr([_region_no(0.9)], coverage=1.0)
+    q._weigh_by_coverage = lambda v, r, c: v  # type: ignore[method-assign]  (all seen)
     v = _ask(q)
     assert v.ok is False and not v.suspended and not q.needs_views(7)
+
+
+def test_a_no_from_views_that_never_show_the_candidate_is_unsure() -> None:
+    q = _qssr([_region_no(0.9)], coverage=1.0)
+    v = _ask(q)
+    assert v.suspended and "never shows the candidate" in v.reason
+    assert v.confidence == pytest.approx(no_given_coverage(0.9, 0.5))
 
 
 def test_room_type_noes_are_not_weighed_by_coverage() -> None:
@@ -120,29 +143,53 @@ def test_weighing_can_be_switched_off() -> None:
     assert not v.suspended and v.confidence == pytest.approx(0.9)
 
 
-def test_coverage_snapshots_are_bounded_per_room() -> None:
+def test_asking_again_on_the_same_views_never_makes_an_unsure_no_final() -> None:
+    # an unsure "no" (the model drew "no" against its own belief), asked three times on the
+    # same V_k while only the map around the room changed: it stays suspended
+    q = _qssr([_region_no(0.2)] * 5, coverage=1.0)
+    for _ in range(4):
+        v = _ask(q)
+        assert v.suspended
+        q._suspended.clear()  # released by a map change, V_k unchanged
+    assert q.stats["suspended"] == 1
+    # a new snapshot of the room: a new answer that counts
+    q.memory.record(3).version += 1
+    assert _ask(q).suspended and q.stats["suspended"] == 2
+
+
+def test_a_candidate_that_moved_to_another_room_is_asked_again() -> None:
+    q = _qssr([_region_no(0.2)], coverage=1.0)
+    _place(q, 7, 1.0, 1.0)
+    assert _ask(q).suspended and q.suspended(7)
+    q.room_of = lambda rows, cols: 5  # type: ignore[method-assign]  (a door re-cut the rooms)
+    q._release_suspensions()
+    assert not q.suspended(7)
+
+
+def test_coverage_snapshots_are_bounded_per_candidate() -> None:
     q = _qssr([_region_no(0.9)], coverage=0.4)
+    _place(q, 7, 3.0, 4.0)
     _ask(q)
     frames = [_view(float(i), 0.0, 0.0, 3.0) for i in range(5)]
     for i in range(CFG.qssr.coverage_snapshots):
-        q._rooms_wanting_views.add(3)
         pose = Pose(x=10.0 * (i + 1), y=0.0, yaw=0.0)  # far from every earlier snapshot
-        assert q._coverage_due(3, pose) is not None
+        q.pending = q._coverage_due(3, pose)
+        assert q.pending is not None
         q.classify_snapshot(3, frames, "coverage", 0.0, FakePerception(rooms=["bedroom"]))
-    q._rooms_wanting_views.add(3)
     assert q._coverage_due(3, Pose(x=99.0, y=0.0, yaw=0.0)) is None
     assert q.stats["coverage_snapshots"] == CFG.qssr.coverage_snapshots
 
 
 def test_no_coverage_snapshot_from_where_a_snapshot_was_taken() -> None:
     q = _qssr([_region_no(0.9)], coverage=0.4)
+    _place(q, 7, 3.0, 4.0)
     _ask(q)
-    q.classify_snapshot(
-        3, [_view(0.0, 0.0, 0.0, 3.0)], "entry", 0.0, FakePerception(rooms=["bedroom"])
-    )
-    q._rooms_wanting_views.add(3)
+    entry = [_view(0.0, 0.0, 0.0, 3.0)]
+    q.classify_snapshot(3, entry, "entry", 0.0, FakePerception(rooms=["bedroom"]))
     assert q._coverage_due(3, Pose(x=0.5, y=0.0, yaw=0.0)) is None
     assert q._coverage_due(3, Pose(x=1.5, y=0.0, yaw=0.0)) is not None
+    # another room, far from the candidate: nothing
+    assert q._coverage_due(9, Pose(x=-20.0, y=0.0, yaw=0.0)) is None
 
 
 def test_the_leaf_sends_the_agent_to_a_candidate_that_needs_views() -> None:
