@@ -213,6 +213,13 @@ class QSSRConfig(_Section):
         description="weigh a region VQA 'no' by the share of the room V_k shows (a 'no' says "
         "nothing about the unseen part); false: take the model's confidence as it is",
     )
+    region_view_range_m: float = Field(
+        3.0,
+        gt=0.0,
+        description="a region 'no' counts as made with the candidate in view only when a "
+        "frame of V_k shows it from this close (m): farther, through a doorway, small objects "
+        "around it are lost (a 30 cm object spans about 50 px at 3 m, 640 px, 79 deg)",
+    )
     coverage_snapshots: int = Field(
         2,
         ge=0,

@@ -24,6 +24,7 @@ import logging
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -150,6 +151,7 @@ class QSSR:
         # candidate -> (room id, snapshot-record version) of its last region suspension: an
         # unsure region "no" that waits for a new look at the candidate's surroundings
         self._look: dict[int, tuple[int, int]] = {}
+        self._view_region_cache: dict[tuple[int, int, str], Any] = {}
         self._looks_taken: dict[int, int] = {}
         self._frames: list[Observation] = []
         self._frame_index = 0
@@ -165,6 +167,7 @@ class QSSR:
         self._overturned.clear()
         self._look.clear()
         self._looks_taken.clear()
+        self._view_region_cache.clear()
         self._frames, self._frame_index, self._snapshot_room = [], 0, None
 
     # -- what the trees ask ------------------------------------------------------------
@@ -475,8 +478,9 @@ class QSSR:
         self, verdict: QueryVerdict, rows: npt.ArrayLike, cols: npt.ArrayLike
     ) -> QueryVerdict:
         """A region "no" made as sure as ``V_k`` is complete (:func:`no_given_coverage`): the
-        share of the room the frames show, halved when no frame shows the candidate itself
-        (then the snapshots may be of another room than the candidate's: even odds)."""
+        share of the room the frames show, halved when no frame shows the candidate itself from
+        within ``qssr.region_view_range_m`` (then the snapshots may be of another room than
+        the candidate's, or of its far end through a doorway: even odds)."""
         cov = self.view_coverage(verdict.room_id)
         r = np.asarray(rows, dtype=np.int64).ravel()
         c = np.asarray(cols, dtype=np.int64).ravel()
@@ -484,16 +488,44 @@ class QSSR:
         seen = False
         if r.size and views:
             xs, ys = self.world.maps.spec.cell_to_world(r, c)
-            seen = bool(covered_cells((xs, ys), views, self._intrinsics, self._max_depth).any())
+            near_m = self.config.qssr.region_view_range_m
+            mx, my = float(np.mean(xs)), float(np.mean(ys))
+            close = [f for f in views if math.hypot(f.pose.x - mx, f.pose.y - my) <= near_m]
+            seen = bool(covered_cells((xs, ys), close, self._intrinsics, self._max_depth).any())
         c_eff = cov if seen else 0.5 * cov
         sure = no_given_coverage(verdict.confidence, c_eff)
-        shown = "shows the candidate" if seen else "never shows the candidate"
+        shown = "shows the candidate" if seen else "never shows the candidate from close by"
         return replace(
             verdict,
             confidence=sure,
             reason=f"{verdict.reason}; V_k shows {cov:.0%} of the room and {shown}, so the "
             f"no is {sure:.2f} sure",
         )
+
+    def _check_region_on_candidate_views(
+        self, candidate_id: int, description: str, perception: PerceptionPort
+    ) -> QueryVerdict:
+        """The region VQA of a tree without room snapshots (the S3-only ablation): asked on
+        the frames in which the candidate was seen (its kept views), once per candidate and
+        number of views; ``None`` while there is no such frame."""
+        cand = self.world.objects.get(candidate_id)
+        views = [cv.observation for cv in (cand.views if cand else []) if cv.observation]
+        if not views:
+            return QueryVerdict(None, "no frame of the candidate to ask the region about", -1)
+        key = (candidate_id, len(views), description)
+        match = self._view_region_cache.get(key)
+        if match is None:
+            match = perception.match_region(views, description)
+            self._view_region_cache[key] = match
+        threshold = self.config.qssr.region_min_confidence
+        ok = bool(match.match and match.confidence >= threshold)
+        reason = (
+            f"region {'matches' if ok else 'does not match'} {description!r} on the "
+            f"candidate's {len(views)} view(s) (match={match.match}, confidence "
+            f"{match.confidence:.2f}, threshold {threshold:.2f})"
+        )
+        conf = float(match.confidence) if not match.match else 1.0 - float(match.confidence)
+        return QueryVerdict(ok, reason, -1, confidence=conf if not ok else 1.0, stage="region")
 
     def check(
         self,
@@ -564,9 +596,14 @@ class QSSR:
         room_type = goal.room_type or ""
         if goal.granularity == Granularity.REGION and goal.region_description:
             if not (self.variant.segmentation and self.variant.snapshots):
-                # without rooms and snapshots there is nothing to ask the VLM about: the room
-                # type only (S3)
-                return self.query.check_room(fp, room_type, candidate_id=candidate_id)
+                # without rooms and snapshots there is no V_k: the room type from Φ (S3), then
+                # the region VQA on the frames that saw the candidate (a like-for-like row)
+                room = self.query.check_room(fp, room_type, candidate_id=candidate_id)
+                if room.ok is not True and room_type:
+                    return room
+                return self._check_region_on_candidate_views(
+                    candidate_id, goal.region_description, perception
+                )
             return self.query.check_region(
                 fp, room_type, goal.region_description, perception, candidate_id=candidate_id
             )

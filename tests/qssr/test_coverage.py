@@ -125,7 +125,7 @@ def test_a_no_from_views_of_the_whole_room_and_the_candidate_is_final() -> None:
 def test_a_no_from_views_that_never_show_the_candidate_is_unsure() -> None:
     q = _qssr([_region_no(0.9)], coverage=1.0)
     v = _ask(q)
-    assert v.suspended and "never shows the candidate" in v.reason
+    assert v.suspended and "never shows the candidate from close by" in v.reason
     assert v.confidence == pytest.approx(no_given_coverage(0.9, 0.5))
 
 
@@ -206,3 +206,38 @@ def test_the_leaf_sends_the_agent_to_a_candidate_that_needs_views() -> None:
         SpatialQuery(), goal=GOAL, candidate=7, world=world, qssr=qssr, perception=FakePerception()
     ) as h:
         assert h.tick() == Status.FAILURE and h.get("pending_query") is None
+
+
+@pytest.mark.parametrize(("distance", "shown"), [(2.0, True), (4.0, False)])
+def test_the_candidate_counts_as_shown_only_from_close_by(distance: float, shown: bool) -> None:
+    from sapnav_bt.qssr.rooms import Snapshot
+
+    q = _qssr([_region_no(0.9)], coverage=1.0)
+    x, y = q.world.maps.spec.cell_to_world(np.array([1]), np.array([1]))
+    view = _view(float(x[0]) - distance, float(y[0]), 0.0, 5.0)  # facing it, nothing between
+    q.memory.add_snapshot(3, Snapshot(frames=(view,), step=0, reason="entry", heading=0.0))
+    v = _ask(q)
+    assert ("never shows the candidate" not in v.reason) == shown
+    assert v.suspended == (not shown)
+
+
+def test_the_s3_only_ablation_still_asks_the_region_vqa_on_the_candidates_views() -> None:
+    from types import SimpleNamespace
+
+    from sapnav_bt.perception.answers import RegionMatch
+    from sapnav_bt.qssr.service import QSSRVariant
+
+    world = WorldModel(CFG, K, 0.88, (0.5, 5.0), Pose(x=0.0, y=0.0, yaw=0.0))
+    q = QSSR(CFG, world, K, 0.88, 5.0, QSSRVariant(segmentation=False, snapshots=False, field=True))
+    q.query.check_room = lambda fp, rt, candidate_id=None: QueryVerdict(  # type: ignore[method-assign]
+        True, "room type 'bedroom' (field) = 'bedroom'", -1
+    )
+    cand = SimpleNamespace(views=[], rows=np.array([1]), cols=np.array([1]), centre=(0.0, 0.0))
+    q.world.objects.get = {7: cand}.get  # type: ignore[method-assign,assignment]
+    perception = FakePerception(regions=[RegionMatch(match=False, confidence=0.8)])
+    assert _ask(q).ok is None  # no frame of the candidate yet: unknown
+    cand.views = [SimpleNamespace(observation=_view(0, 0, 0.0, 3.0))]
+    v = q.check(GOAL, 7, np.array([1]), np.array([1]), perception)
+    assert v.ok is False and v.stage == "region" and "candidate's 1 view(s)" in v.reason
+    assert not v.suspended  # no rooms: every "no" is final
+    assert perception.calls.count("match_region") == 1
