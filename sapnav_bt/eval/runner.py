@@ -14,6 +14,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..core.env import Agent, NavEnv
+from ..core.errors import SapNavError
 from ..core.types import Action, Episode, EpisodeResult, Observation
 from ..trees.agent import NavAgent
 from .diagnostics import EpisodeDiagnostics
@@ -62,7 +63,11 @@ def run_episode(
             obs = env.step(action)
         diag.observe(obs)
     except Exception as exc:  # one bad episode must not end a benchmark
-        log.error("episode %s failed: %s\n%s", episode.episode_id, exc, traceback.format_exc())
+        if isinstance(exc, SapNavError):  # a known, explained failure: its message says it all
+            log.error("episode %s failed: %s", episode.episode_id, exc)
+            log.debug("episode %s traceback:\n%s", episode.episode_id, traceback.format_exc())
+        else:
+            log.error("episode %s failed: %s\n%s", episode.episode_id, exc, traceback.format_exc())
         msg = f"{type(exc).__name__}: {exc}"
         try:
             return episode_result_from_env(
