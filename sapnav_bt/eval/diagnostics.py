@@ -250,4 +250,8 @@ def qssr_diagnostics(agent: NavAgent, raster: Any, episode: Episode) -> dict[str
     )
     multi = [len(qssr.memory.types_of(r)) > 1 for r in qssr.memory_room_ids()]
     out["rooms_multi_type"] = int(sum(multi))
+    # room-type checks by how they were decided: "field" is S3 consulted (|C_k| > 1)
+    methods = getattr(qssr.query, "methods", {})
+    out["room_checks"] = int(sum(methods.values()))
+    out["room_checks_s3"] = int(methods.get("field", 0))
     return out

@@ -145,6 +145,10 @@ class SpatialQuery:
         self.use_field = use_field
         self._region_cache: dict[tuple[Hashable, ...], RegionMatch] = {}
         self._verdicts: dict[tuple[Hashable, ...], QueryVerdict] = {}
+        self.methods: dict[str, int] = {}
+        """How each room-type check was decided (``single``: ``|C_k| = 1``; ``field``: S3 chose
+        among ``|C_k| > 1`` types by Φ; ``snapshot``, ``field_only``, ``unknown``), counted
+        over the episode's (uncached) checks: the share of queries where S3 is consulted."""
 
     # -- rooms ---------------------------------------------------------------------------
     def room_of(
@@ -286,6 +290,7 @@ class SpatialQuery:
 
     def _check_room(self, footprint: Footprint, room_type: str) -> QueryVerdict:
         ans = self.room_type_of(*footprint)
+        self.methods[ans.method] = self.methods.get(ans.method, 0) + 1
         if ans.room_type is None:
             why = "not in any room yet" if ans.room_id < 0 else "room not classified yet"
             if not self.use_rooms:
@@ -358,3 +363,4 @@ class SpatialQuery:
         """Forget cached answers (a new episode)."""
         self._region_cache.clear()
         self._verdicts.clear()
+        self.methods.clear()

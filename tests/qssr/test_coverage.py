@@ -241,3 +241,21 @@ def test_the_s3_only_ablation_still_asks_the_region_vqa_on_the_candidates_views(
     assert v.ok is False and v.stage == "region" and "candidate's 1 view(s)" in v.reason
     assert not v.suspended  # no rooms: every "no" is final
     assert perception.calls.count("match_region") == 1
+
+
+def test_room_checks_count_how_they_were_decided() -> None:
+    from sapnav_bt.qssr.query import RoomTypeAnswer
+
+    world = WorldModel(CFG, K, 0.88, (0.5, 5.0), Pose(x=0.0, y=0.0, yaw=0.0))
+    q = QSSR(CFG, world, K, 0.88, 5.0)
+    answers = [
+        RoomTypeAnswer(3, "bedroom", frozenset({"bedroom", "office"}), {"bedroom": 0.7}, "field"),
+        RoomTypeAnswer(3, "bedroom", frozenset({"bedroom"}), {"bedroom": 0.9}, "single"),
+    ]
+    q.query.room_type_of = lambda r, c: answers.pop(0)  # type: ignore[method-assign]
+    fp = (np.array([1]), np.array([1]))
+    q.query._check_room(fp, "bedroom")
+    q.query._check_room(fp, "bedroom")
+    assert q.query.methods == {"field": 1, "single": 1}
+    q.query.reset()
+    assert q.query.methods == {}
