@@ -100,6 +100,23 @@ class QueryVerdict:
     """Which check decided: ``"room"`` (the room type) or ``"region"`` (the region VQA)."""
 
 
+def region_verdict(
+    match: RegionMatch, threshold: float, description: str, room_id: int, where: str = ""
+) -> QueryVerdict:
+    """The verdict of a region VQA answer: ``ok`` for a "yes" at least ``threshold`` sure.
+
+    A "no" is as sure as the model's no; a weak "yes" below the threshold is an unsure no
+    (``1 − confidence``). ``where`` names the views it was asked on, for the reason.
+    """
+    ok = bool(match.match and match.confidence >= threshold)
+    reason = (
+        f"region {'matches' if ok else 'does not match'} {description!r}{where} "
+        f"(match={match.match}, confidence {match.confidence:.2f}, threshold {threshold:.2f})"
+    )
+    conf = float(match.confidence) if not match.match else 1.0 - float(match.confidence)
+    return QueryVerdict(ok, reason, room_id, confidence=conf if not ok else 1.0, stage="region")
+
+
 def _argmax(scores: Mapping[str, float]) -> str:
     """The highest-scoring name; ties go to the alphabetically first (deterministic)."""
     return min(scores, key=lambda t: (-scores[t], t))
@@ -349,15 +366,7 @@ class SpatialQuery:
         if match is None:
             match = perception.match_region(views, description)
             self._region_cache[rkey] = match
-        threshold = self.memory.config.region_min_confidence
-        ok = bool(match.match and match.confidence >= threshold)
-        reason = (
-            f"region {'matches' if ok else 'does not match'} {description!r} "
-            f"(match={match.match}, confidence {match.confidence:.2f}, threshold {threshold:.2f})"
-        )
-        # a "no" is as sure as the model's no; a weak "yes" below the threshold is an unsure no
-        conf = float(match.confidence) if not match.match else 1.0 - float(match.confidence)
-        return QueryVerdict(ok, reason, room_id, confidence=conf if not ok else 1.0, stage="region")
+        return region_verdict(match, self.memory.config.region_min_confidence, description, room_id)
 
     def reset(self) -> None:
         """Forget cached answers (a new episode)."""

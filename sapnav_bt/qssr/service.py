@@ -39,7 +39,7 @@ from ..perception.protocols import PerceptionPort
 from .coverage import COVERAGE_CELL_STRIDE, covered_cells, no_given_coverage
 from .doors import DoorTracker
 from .field import SubRoomField
-from .query import QueryVerdict, RoomTypeAnswer, SpatialQuery
+from .query import QueryVerdict, RoomTypeAnswer, SpatialQuery, region_verdict
 from .rooms import RoomMemory, Snapshot
 from .segmentation import RoomSegmenter, SegmentationUpdate
 
@@ -517,15 +517,13 @@ class QSSR:
         if match is None:
             match = perception.match_region(views, description)
             self._view_region_cache[key] = match
-        threshold = self.config.qssr.region_min_confidence
-        ok = bool(match.match and match.confidence >= threshold)
-        reason = (
-            f"region {'matches' if ok else 'does not match'} {description!r} on the "
-            f"candidate's {len(views)} view(s) (match={match.match}, confidence "
-            f"{match.confidence:.2f}, threshold {threshold:.2f})"
+        return region_verdict(
+            match,
+            self.config.qssr.region_min_confidence,
+            description,
+            -1,
+            f" on the candidate's {len(views)} view(s)",
         )
-        conf = float(match.confidence) if not match.match else 1.0 - float(match.confidence)
-        return QueryVerdict(ok, reason, -1, confidence=conf if not ok else 1.0, stage="region")
 
     def check(
         self,
