@@ -24,7 +24,6 @@ import logging
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -34,7 +33,7 @@ from ..core.errors import PerceptionError
 from ..core.types import Action, Goal, Granularity, Intrinsics, Observation, Pose, wrap_angle
 from ..core.vocabulary import load_vocabulary
 from ..mapping.world import WorldModel
-from ..perception.answers import Detection
+from ..perception.answers import Detection, RegionMatch
 from ..perception.protocols import PerceptionPort
 from .coverage import COVERAGE_CELL_STRIDE, covered_cells, no_given_coverage
 from .doors import DoorTracker
@@ -85,6 +84,10 @@ class PendingSnapshot:
     yaws: tuple[float, ...]
     for_candidate: int | None = None
     """The candidate a coverage snapshot looks for (its region "no" waits for new views)."""
+
+
+_CoverageEntry = tuple[tuple[int, int, int], float, tuple[float, float] | None]
+"""(room evidence key, share of the room ``V_k`` shows, centroid of the unseen cells)."""
 
 
 class QSSR:
@@ -146,12 +149,11 @@ class QSSR:
         self._intrinsics = intrinsics
         self._max_depth = float(max_depth)
         # room id -> (room evidence key, coverage of the room by V_k, unseen cells' centroid)
-        self._coverage: dict[int, tuple[tuple[int, int, int], float, tuple[float, float] | None]]
-        self._coverage = {}
+        self._coverage: dict[int, _CoverageEntry] = {}
         # candidate -> (room id, snapshot-record version) of its last region suspension: an
         # unsure region "no" that waits for a new look at the candidate's surroundings
         self._look: dict[int, tuple[int, int]] = {}
-        self._view_region_cache: dict[tuple[int, int, str], Any] = {}
+        self._view_region_cache: dict[tuple[int, int, str], RegionMatch] = {}
         self._looks_taken: dict[int, int] = {}
         self._frames: list[Observation] = []
         self._frame_index = 0
