@@ -216,3 +216,20 @@ def test_out_pointing_at_a_file_and_record_into_a_folder(
             main(args)
         assert info.value.code == 2
         assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_the_hf_backend_without_its_extra_is_a_one_line_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "torch" else real(name, *a)
+    )
+    cfg = tmp_path / "hf.yaml"
+    cfg.write_text("perception:\n  backend: hf\n  hf:\n    detector: {model_path: /models/gd}\n")
+    args = ["run", "--house", "0", "--config", str(cfg), "--instruction", "find the bed"]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "needs the hf extra (torch not installed)" in err[0]

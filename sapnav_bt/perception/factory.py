@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 from dataclasses import replace
 from typing import Any
 
@@ -36,6 +37,12 @@ def _with_hf(suite: PerceptionSuite, hf: dict[str, Any]) -> PerceptionSuite:
         raise ConfigError("perception.hf: backend hf needs at least one of " + ", ".join(HF_PARTS))
     if "masker" in hf and "detector" not in hf:
         raise ConfigError("perception.hf.masker: SAM masks the boxes of a detector; add detector")
+    missing = [m for m in ("torch", "transformers") if importlib.util.find_spec(m) is None]
+    if missing:
+        raise ConfigError(
+            f"perception.backend hf needs the hf extra ({', '.join(missing)} not installed): "
+            "pip install 'sapnav-bt[hf]' (a CPU-only torch: docs/real-models.md)"
+        )
     from . import hf as models
 
     parts: dict[str, Any] = {}
