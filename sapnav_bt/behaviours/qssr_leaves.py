@@ -9,7 +9,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from ..core.errors import PerceptionError, PlanningError
-from ..core.types import Granularity
+from ..core.types import Action, Granularity
 from .base import SapNavBehaviour
 
 
@@ -138,4 +138,42 @@ class GoToCandidateRoom(SapNavBehaviour):
             self.bb.set("pending_query", None)
             return Status.FAILURE
         self.emit(action, f"going to candidate {cid} to see its room")
+        return Status.RUNNING
+
+
+class ReconsiderSuspended(SapNavBehaviour):
+    """Nothing is left to explore: let the kept-aside candidate with the least sure spatial
+    "no" through to verification before giving up.
+
+    Candidates whose spatial "no" was unsure are suspended or parked, never blacklisted
+    (QSSR's belief rules); when exploration is exhausted they are the best evidence left.
+    QSSR releases the weakest one (:meth:`~sapnav_bt.qssr.service.QSSR.reconsider`), and this
+    leaf takes one step toward it (or a turn when no path is known) so the next tick's
+    DetectCandidate picks it up. FAILURE when there is none left (GiveUp follows).
+    """
+
+    PORTS = ("world", "qssr")
+    READS = ("observation",)
+    WRITES = ("events",)
+    ACTS = True
+
+    def update(self) -> Status:
+        """Release one candidate and step toward it."""
+        cid = self.qssr.reconsider()
+        if cid is None:
+            return Status.FAILURE
+        world = self.world
+        cand = world.objects.get(cid)
+        action = None
+        if cand is not None:
+            goals = world.approach_points(cand, 1.5)
+            if goals:
+                try:
+                    action = world.step_toward(
+                        self.observation.pose, goals, tolerance=0.2, goal_key=("reconsider", cid)
+                    )
+                except PlanningError:
+                    action = None
+        self.event(f"nothing left to explore: reconsidering candidate {cid}")
+        self.emit(action if action is not None else Action.TURN_LEFT, f"reconsidering {cid}")
         return Status.RUNNING

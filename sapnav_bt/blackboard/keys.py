@@ -18,6 +18,7 @@ ACTING_LEAVES = (
     "GoToAccepted",
     "RoomSnapshot",
     "GoToCandidateRoom",
+    "ReconsiderSuspended",
     "Reposition",
     "StepBudget",
     "GiveUp",

@@ -193,6 +193,11 @@ class QSSRPort(Protocol):
         """Record that the agent went to the candidate."""
         ...
 
+    def reconsider(self) -> int | None:
+        """Release the kept-aside candidate with the least sure spatial "no" (nothing is left
+        to explore); ``None`` when there is none."""
+        ...
+
 
 @runtime_checkable
 class AVVPort(Protocol):

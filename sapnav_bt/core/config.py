@@ -208,10 +208,34 @@ class QSSRConfig(_Section):
         ge=0,
         description="how often one candidate may be suspended; the next uncertain 'no' is final",
     )
+    park_unsure: bool = Field(
+        True,
+        description="once a candidate's re-asks are used up, a 'no' still less sure than "
+        "reject_min_confidence parks it (skipped, never re-asked) instead of blacklisting it",
+    )
+    reconsider_at_end: bool = Field(
+        True,
+        description="when nothing is left to explore, the kept-aside candidate (suspended, "
+        "parked or waiting for its room's type) with the least sure spatial 'no' is let "
+        "through to verification, one at a time, before the agent gives up",
+    )
     region_no_by_coverage: bool = Field(
         True,
         description="weigh a region VQA 'no' by the share of the room V_k shows (a 'no' says "
         "nothing about the unseen part); false: take the model's confidence as it is",
+    )
+    room_no_by_view: bool = Field(
+        True,
+        description="a room-type 'no' counts as sure only when a frame of V_k shows the "
+        "candidate from within region_view_range_m; else it is weighed like a region 'no' of "
+        "half the coverage (the segmented room may still join two rooms whose door is not "
+        "confirmed, and the snapshots typed the other one) and the agent goes to look",
+    )
+    await_room_type: bool = Field(
+        True,
+        description="a candidate whose room is still untyped after the agent went to it "
+        "waits for that room's snapshot (it is skipped meanwhile) instead of being rejected: "
+        "nothing spoke against it",
     )
     region_view_range_m: float = Field(
         3.0,

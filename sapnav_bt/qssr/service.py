@@ -139,12 +139,23 @@ class QSSR:
         self._suspended: dict[int, tuple[int, int, int]] = {}
         self._suspensions: dict[int, int] = {}
         self._overturned: set[int] = set()
+        # candidate -> (room id, room-record version) while it waits for its room to be typed
+        self._awaiting: dict[int, tuple[int, int]] = {}
+        # candidate -> how sure its last spatial "no" was, while it is suspended or parked
+        self._last_no: dict[int, float] = {}
+        # candidates whose re-asks are used up with every "no" unsure: kept, never re-asked,
+        # reconsidered when nothing is left to explore
+        self._parked: set[int] = set()
+        self._reconsidered: set[int] = set()
         self.stats: dict[str, int] = {
             "suspended": 0,
             "requeried": 0,
             "overturned": 0,
             "coverage_suspended": 0,
             "coverage_snapshots": 0,
+            "awaiting_room_type": 0,
+            "parked": 0,
+            "reconsidered": 0,
         }
         self._intrinsics = intrinsics
         self._max_depth = float(max_depth)
@@ -167,6 +178,10 @@ class QSSR:
         self._suspended.clear()
         self._suspensions.clear()
         self._overturned.clear()
+        self._awaiting.clear()
+        self._last_no.clear()
+        self._parked.clear()
+        self._reconsidered.clear()
         self._look.clear()
         self._looks_taken.clear()
         self._view_region_cache.clear()
@@ -205,8 +220,13 @@ class QSSR:
         return [rec.room_id for rec in self.memory.records()]
 
     def suspended(self, candidate_id: int) -> bool:
-        """Whether a candidate's uncertain spatial "no" waits for new evidence of its room."""
-        return candidate_id in self._suspended
+        """Whether a candidate's uncertain spatial "no" — or its untyped room — waits for new
+        evidence of its room."""
+        return (
+            candidate_id in self._suspended
+            or candidate_id in self._awaiting
+            or candidate_id in self._parked
+        )
 
     def needs_views(self, candidate_id: int) -> bool:
         """Whether a candidate's unsure region "no" waits for a new look at its surroundings and
@@ -266,6 +286,13 @@ class QSSR:
                 del self._suspended[cid]
                 self.stats["requeried"] += 1
                 log.debug("candidate %d: room %d changed, spatial query again", cid, at[0])
+        for cid, (rid, version) in list(self._awaiting.items()):
+            cand = self.world.objects.get(cid)
+            now = self.room_of(cand.rows, cand.cols) if cand is not None else rid
+            if now != rid or self._record_version(rid) != version:
+                del self._awaiting[cid]
+                self.stats["requeried"] += 1
+                log.debug("candidate %d: room %d has new snapshots, spatial query again", cid, rid)
 
     def investigated(self, candidate_id: int) -> bool:
         """Whether the agent already went to a candidate to learn its room."""
@@ -346,7 +373,7 @@ class QSSR:
             self.field.update(perception.encode_scene(obs), obs.depth, obs.pose)
         if self.variant.snapshots and self.pending is None:
             self.pending = self._due(obs.pose)
-        if self._suspended:
+        if self._suspended or self._awaiting:
             self._release_suspensions()
 
     def _due(self, pose: Pose) -> PendingSnapshot | None:
@@ -479,10 +506,16 @@ class QSSR:
     def _weigh_by_coverage(
         self, verdict: QueryVerdict, rows: npt.ArrayLike, cols: npt.ArrayLike
     ) -> QueryVerdict:
-        """A region "no" made as sure as ``V_k`` is complete (:func:`no_given_coverage`): the
-        share of the room the frames show, halved when no frame shows the candidate itself from
-        within ``qssr.region_view_range_m`` (then the snapshots may be of another room than
-        the candidate's, or of its far end through a doorway: even odds)."""
+        """A spatial "no" made as sure as ``V_k`` speaks for the candidate's place
+        (:func:`no_given_coverage`).
+
+        Region stage: as sure as the share of the room the frames show, halved when no frame
+        shows the candidate itself from within ``qssr.region_view_range_m`` (then the snapshots
+        may be of another room than the candidate's, or of its far end through a doorway: even
+        odds). Room stage: the model's confidence when a frame shows the candidate from close
+        by; else the same halved coverage weight — the candidate's segmented room may still
+        be two rooms whose door is not confirmed, and the snapshots typed the other one.
+        """
         cov = self.view_coverage(verdict.room_id)
         r = np.asarray(rows, dtype=np.int64).ravel()
         c = np.asarray(cols, dtype=np.int64).ravel()
@@ -494,6 +527,8 @@ class QSSR:
             mx, my = float(np.mean(xs)), float(np.mean(ys))
             close = [f for f in views if math.hypot(f.pose.x - mx, f.pose.y - my) <= near_m]
             seen = bool(covered_cells((xs, ys), close, self._intrinsics, self._max_depth).any())
+        if verdict.stage == "room" and seen:
+            return verdict
         c_eff = cov if seen else 0.5 * cov
         sure = no_given_coverage(verdict.confidence, c_eff)
         shown = "shows the candidate" if seen else "never shows the candidate from close by"
@@ -544,17 +579,43 @@ class QSSR:
         next uncertain "no" is final. Without rooms (the S3-only ablation) there is no room
         evidence to wait for, and every "no" is final.
         """
-        verdict = self._check(goal, candidate_id, rows, cols, perception)
         qc = self.config.qssr
+        if candidate_id in self._reconsidered:
+            verdict = QueryVerdict(
+                True,
+                "reconsidered when nothing was left to explore: its spatial 'no' was the least "
+                f"sure ({self._last_no.get(candidate_id, 0.0):.2f}); verification decides",
+                self.room_of(rows, cols),
+            )
+            self.decisions[candidate_id] = (True, verdict.reason)
+            return verdict
+        verdict = self._check(goal, candidate_id, rows, cols, perception)
         model_confidence = verdict.confidence
-        region_no = verdict.ok is False and verdict.stage == "region" and verdict.room_id >= 0
-        if region_no and qc.region_no_by_coverage:
+        spatial_no = verdict.ok is False and verdict.room_id >= 0
+        region_no = spatial_no and verdict.stage == "region"
+        weigh = qc.region_no_by_coverage if region_no else qc.room_no_by_view
+        if spatial_no and weigh:
             verdict = self._weigh_by_coverage(verdict, rows, cols)
+        if (
+            verdict.ok is None
+            and self.variant.segmentation
+            and candidate_id in self._investigated
+            and qc.await_room_type
+        ):
+            # the agent went to it and its room is still untyped (not entered, or too small
+            # for the door rule): no evidence either way, so wait for the room's snapshot
+            # instead of rejecting a candidate nothing spoke against
+            rid = self.room_of(rows, cols)
+            if candidate_id not in self._awaiting:
+                self.stats["awaiting_room_type"] += 1
+            self._awaiting[candidate_id] = (rid, self._record_version(rid))
+            self.decisions[candidate_id] = (None, verdict.reason)
+            return replace(verdict, suspended=True, reason=f"waiting for room {rid} to be typed")
         was_suspended = self._suspensions.get(candidate_id, 0) > 0
         evidence = (verdict.room_id, self._record_version(verdict.room_id))
         # asked again on the very views it was suspended on (only the map around it changed):
         # no new evidence, so no new answer to count against the candidate
-        same_views = region_no and self._look.get(candidate_id) == evidence
+        same_views = spatial_no and self._look.get(candidate_id) == evidence
         used = self._suspensions.get(candidate_id, 0)
         if (
             verdict.ok is False
@@ -567,8 +628,9 @@ class QSSR:
                 self._suspensions[candidate_id] = used + 1
                 self.stats["suspended"] += 1
             self._suspended[candidate_id] = self._room_evidence(verdict.room_id)
-            if region_no:
-                # an unsure region answer: look at the candidate's surroundings again
+            if region_no or (spatial_no and verdict.confidence < model_confidence):
+                # unsure because of what V_k shows (not of what the model saw): look at the
+                # candidate's surroundings again
                 if model_confidence >= qc.reject_min_confidence and not same_views:
                     self.stats["coverage_suspended"] += 1  # sure of what it saw, not the room
                 self._look[candidate_id] = evidence
@@ -578,11 +640,51 @@ class QSSR:
                 reason=f"suspended ({verdict.confidence:.2f} < "
                 f"{qc.reject_min_confidence:.2f}): {verdict.reason}",
             )
+        elif (
+            verdict.ok is False
+            and self.variant.segmentation
+            and verdict.room_id >= 0
+            and verdict.confidence < qc.reject_min_confidence
+            and qc.park_unsure
+        ):
+            # re-asks used up, every answer unsure: an unsure "no" still says little, so the
+            # candidate is kept aside (skipped, never re-asked) rather than blacklisted
+            self._parked.add(candidate_id)
+            self.stats["parked"] += 1
+            verdict = replace(
+                verdict,
+                suspended=True,
+                reason=f"parked after {used} re-asks ({verdict.confidence:.2f} < "
+                f"{qc.reject_min_confidence:.2f}): {verdict.reason}",
+            )
         elif verdict.ok is True and was_suspended and candidate_id not in self._overturned:
             self._overturned.add(candidate_id)
             self.stats["overturned"] += 1
+        if verdict.ok is False and verdict.suspended:
+            self._last_no[candidate_id] = verdict.confidence
         self.decisions[candidate_id] = (verdict.ok, verdict.reason)
         return verdict
+
+    def reconsider(self) -> int | None:
+        """When nothing is left to explore: release the kept-aside candidate whose spatial
+        "no" was the least sure (one waiting for its room's type counts as no "no" at all),
+        so the next query lets it through to verification. Each candidate once; ``None``
+        when there is none."""
+        if not self.config.qssr.reconsider_at_end:
+            return None
+        pool = {cid: self._last_no.get(cid, 1.0) for cid in (*self._suspended, *self._parked)}
+        pool.update({cid: 0.0 for cid in self._awaiting})
+        pool = {c: v for c, v in pool.items() if c not in self._reconsidered}
+        if not pool:
+            return None
+        cid = min(pool, key=lambda c: (pool[c], c))
+        self._suspended.pop(cid, None)
+        self._awaiting.pop(cid, None)
+        self._parked.discard(cid)
+        self._reconsidered.add(cid)
+        self.stats["reconsidered"] += 1
+        log.debug("candidate %d reconsidered (spatial no %.2f)", cid, pool[cid])
+        return cid
 
     def _check(
         self,

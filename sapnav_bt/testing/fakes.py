@@ -715,6 +715,7 @@ class FakeQSSR:
         self.room_type_calls: list[int] = []
         self.suspended_ids: set[int] = set()
         self.needs_views_ids: set[int] = set()
+        self.reconsider_ids: deque[int] = deque()
         self.candidate_room = -1
         self.room_points: dict[int, list[tuple[float, float]]] = {}
         self.snapshot_calls: list[tuple[int, int]] = []
@@ -835,6 +836,11 @@ class FakeQSSR:
         """Record that the agent went to the candidate."""
         self.calls.append("mark_investigated")
         self.investigated_ids.add(candidate_id)
+
+    def reconsider(self) -> int | None:
+        """The next of ``reconsider_ids`` (set by a test), else ``None``."""
+        self.calls.append("reconsider")
+        return self.reconsider_ids.popleft() if self.reconsider_ids else None
 
 
 # -- AVV -------------------------------------------------------------------------------

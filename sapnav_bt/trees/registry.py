@@ -42,7 +42,12 @@ from ..behaviours.avv_leaves import (
 from ..behaviours.candidate import DetectCandidate
 from ..behaviours.explore import Explore, InitialPanorama
 from ..behaviours.perceive import Perceive
-from ..behaviours.qssr_leaves import GoToCandidateRoom, RoomSnapshot, SpatialQuery
+from ..behaviours.qssr_leaves import (
+    GoToCandidateRoom,
+    ReconsiderSuspended,
+    RoomSnapshot,
+    SpatialQuery,
+)
 from ..core.errors import SapNavError, TreeError
 
 log = logging.getLogger(__name__)
@@ -221,6 +226,7 @@ BUILTIN_LEAVES: tuple[type[Behaviour], ...] = (
     RoomSnapshot,
     SpatialQuery,
     GoToCandidateRoom,
+    ReconsiderSuspended,
     SufficiencyCheck,
     Reposition,
     UseBestView,

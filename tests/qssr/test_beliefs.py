@@ -18,13 +18,16 @@ from sapnav_bt.qssr.service import QSSR
 from sapnav_bt.testing import FakePerception, FakeQSSR, FakeWorld, LeafHarness, make_candidate
 
 CFG = SapNavConfig()
+# the belief rules on the model's own confidence: V_k's view of the candidate (which weighs a
+# room "no" down when no snapshot shows the candidate) is tested in test_coverage.py
+RULES_CFG = SapNavConfig.from_dict({"qssr": {"room_no_by_view": False}})
 GOAL = Goal(granularity=Granularity.ROOM, category="lamp", room_type="bedroom")
 
 
-def _qssr(answers: list[QueryVerdict]) -> QSSR:
+def _qssr(answers: list[QueryVerdict], cfg: SapNavConfig = RULES_CFG) -> QSSR:
     k = Intrinsics(width=64, height=48)
-    world = WorldModel(CFG, k, 0.88, (0.5, 5.0), Pose(x=0.0, y=0.0, yaw=0.0))
-    q = QSSR(CFG, world, k, 0.88, 5.0)
+    world = WorldModel(cfg, k, 0.88, (0.5, 5.0), Pose(x=0.0, y=0.0, yaw=0.0))
+    q = QSSR(cfg, world, k, 0.88, 5.0)
     script = list(answers)
     q._check = lambda *a, **kw: script.pop(0)  # type: ignore[method-assign]
     return q
@@ -66,14 +69,94 @@ def test_a_sure_no_is_final() -> None:
     assert v.ok is False and not v.suspended and not q.suspended(7)
 
 
-def test_suspensions_are_bounded() -> None:
-    q = _qssr([_no(0.4), _no(0.4), _no(0.4)])
+def test_re_asks_are_bounded_then_an_unsure_candidate_is_parked_not_blacklisted() -> None:
+    q = _qssr([_no(0.4), _no(0.3), _no(0.45)])
     assert _ask(q).suspended
     _bump(q)
     assert _ask(q).suspended
     _bump(q)
-    third = _ask(q)  # max_suspensions = 2: the third unsure "no" is final
+    third = _ask(q)  # max_suspensions = 2: the third unsure "no" parks it
+    assert third.ok is False and third.suspended and "parked" in third.reason
+    _bump(q)
+    assert q.suspended(7)  # parked: new evidence does not re-ask it
+    assert q.stats["parked"] == 1
+
+
+def test_without_parking_the_last_unsure_no_is_final() -> None:
+    cfg = SapNavConfig.from_dict({"qssr": {"room_no_by_view": False, "park_unsure": False}})
+    q = _qssr([_no(0.4), _no(0.4), _no(0.4)], cfg=cfg)
+    _ask(q)
+    _bump(q)
+    _ask(q)
+    _bump(q)
+    third = _ask(q)
     assert third.ok is False and not third.suspended
+
+
+def test_reconsider_releases_the_least_sure_no_first_and_each_candidate_once() -> None:
+    q = _qssr([_no(0.6), _no(0.2), QueryVerdict(False, "sure", 3, confidence=0.9)])
+    _ask(q, cid=1)
+    _ask(q, cid=2)
+    _ask(q, cid=3)  # a sure no: blacklisted by the tree, never reconsidered
+    assert q.reconsider() == 2 and not q.suspended(2)
+    v = _ask(q, cid=2)  # let through: verification decides
+    assert v.ok is True and "reconsidered" in v.reason
+    assert q.reconsider() == 1
+    assert q.reconsider() is None
+    assert q.stats["reconsidered"] == 2
+    off = _qssr([_no(0.2)], cfg=SapNavConfig.from_dict({"qssr": {"reconsider_at_end": False}}))
+    _ask(off)
+    assert off.reconsider() is None
+
+
+def test_the_reconsider_leaf_steps_toward_the_released_candidate_or_fails() -> None:
+    from sapnav_bt.behaviours.qssr_leaves import ReconsiderSuspended
+    from sapnav_bt.core import Action
+    from sapnav_bt.testing import wall_observation
+
+    world = FakeWorld(make_candidate(7), moves=[Action.MOVE_FORWARD])
+    world.set_approach(7, [(1.0, 0.0)])
+    qssr = FakeQSSR()
+    qssr.reconsider_ids.append(7)
+    with LeafHarness(
+        ReconsiderSuspended(), world=world, qssr=qssr, observation=wall_observation(2.0)
+    ) as h:
+        assert h.tick() == Status.RUNNING and h.action == Action.MOVE_FORWARD
+        assert any("reconsidering candidate 7" in e for e in h.get("events") or [])
+        assert h.tick() == Status.FAILURE  # none left: GiveUp is next
+
+
+def test_a_room_no_whose_snapshots_never_show_the_candidate_is_unsure_and_asks_for_a_look() -> None:
+    q = _qssr([_no(1.0)], cfg=CFG)  # no frame of V_k shows the candidate
+    v = _ask(q)
+    assert v.ok is False and v.suspended and v.confidence < CFG.qssr.reject_min_confidence
+    assert "never shows the candidate" in v.reason
+    assert q.needs_views(7)  # GoToCandidateRoom walks to it, a coverage snapshot follows
+
+
+def test_an_untyped_room_after_the_visit_waits_for_its_snapshot_instead_of_rejecting() -> None:
+    unknown = QueryVerdict(None, "room not classified yet", 3)
+    q = _qssr([unknown, unknown, QueryVerdict(True, "room type 'bedroom' = 'bedroom'", 3)])
+    first = _ask(q)
+    assert first.ok is None and not first.suspended  # not visited yet: GoToCandidateRoom next
+    q.mark_investigated(7)
+    q.room_of = lambda rows, cols: 3  # type: ignore[method-assign]
+    waiting = _ask(q)
+    assert waiting.suspended and q.suspended(7) and "waiting for room 3" in waiting.reason
+    q._release_suspensions()
+    assert q.suspended(7)  # nothing new about room 3: still waiting
+    _bump(q)  # room 3's first-entry snapshot
+    assert not q.suspended(7)
+    assert _ask(q).ok is True
+    assert q.stats["awaiting_room_type"] == 1
+
+
+def test_an_untyped_room_after_the_visit_is_rejected_when_waiting_is_off() -> None:
+    cfg = SapNavConfig.from_dict({"qssr": {"room_no_by_view": False, "await_room_type": False}})
+    q = _qssr([QueryVerdict(None, "room not classified yet", 3)], cfg=cfg)
+    q.mark_investigated(7)
+    v = _ask(q)
+    assert v.ok is None and not v.suspended and not q.suspended(7)
 
 
 def test_no_room_no_suspension() -> None:

@@ -17,6 +17,7 @@ from sapnav_bt.core.types import Goal, Granularity, Intrinsics, Observation, Pos
 from sapnav_bt.mapping.world import WorldModel
 from sapnav_bt.qssr.coverage import covered_cells, no_given_coverage, view_coverage
 from sapnav_bt.qssr.query import QueryVerdict
+from sapnav_bt.qssr.rooms import Snapshot
 from sapnav_bt.qssr.service import QSSR
 from sapnav_bt.testing import FakePerception, FakeQSSR, FakeWorld, LeafHarness, make_candidate
 
@@ -129,9 +130,30 @@ def test_a_no_from_views_that_never_show_the_candidate_is_unsure() -> None:
     assert v.confidence == pytest.approx(no_given_coverage(0.9, 0.5))
 
 
-def test_room_type_noes_are_not_weighed_by_coverage() -> None:
+def _snapshot_at_candidate(q: QSSR, room: int = 3) -> None:
+    """A snapshot of ``room`` whose frame stands on the candidate's cell, looking at it."""
+    xs, ys = q.world.maps.spec.cell_to_world(np.array([1]), np.array([1]))
+    frame = _view(float(xs[0]) - 1.0, float(ys[0]), 0.0, 3.0)
+    q.memory.add_snapshot(room, Snapshot(frames=(frame,), step=0, reason="entry", heading=0.0))
+
+
+def test_a_room_type_no_from_a_snapshot_showing_the_candidate_is_not_weighed() -> None:
     no = QueryVerdict(False, "room type 'kitchen' ≠ 'bedroom'", 3, confidence=0.9)
-    v = _qssr([no], coverage=0.1).check(GOAL, 7, np.array([1]), np.array([1]), FakePerception())
+    q = _qssr([no], coverage=0.1)
+    _snapshot_at_candidate(q)
+    v = q.check(GOAL, 7, np.array([1]), np.array([1]), FakePerception())
+    assert v.confidence == pytest.approx(0.9) and not v.suspended
+
+
+def test_a_room_type_no_from_snapshots_elsewhere_is_unsure_and_asks_for_a_look() -> None:
+    no = QueryVerdict(False, "room type 'kitchen' ≠ 'bedroom'", 3, confidence=0.9)
+    q = _qssr([no], coverage=1.0)
+    v = q.check(GOAL, 7, np.array([1]), np.array([1]), FakePerception())
+    assert v.suspended and v.confidence == pytest.approx(no_given_coverage(0.9, 0.5))
+    assert q.needs_views(7)
+    off = SapNavConfig.from_dict({"qssr": {"room_no_by_view": False}})
+    q = _qssr([no], coverage=1.0, config=off)
+    v = q.check(GOAL, 7, np.array([1]), np.array([1]), FakePerception())
     assert v.confidence == pytest.approx(0.9) and not v.suspended
 
 

@@ -63,6 +63,7 @@ def test_the_ablations_extend_sapnav_and_change_only_their_part() -> None:
         "SpatialQuery",
         "Blacklist (spatial)",
         "GoToCandidateRoom",
+        "ReconsiderSuspended",
     }
 
 

@@ -10,3 +10,4 @@ subtrees:
   room_snapshot: null
   spatial_query: null
   go_to_candidate_room: null
+  reconsider_suspended: null

@@ -30,6 +30,8 @@ subtrees:
         - leaf: {type: Blacklist, name: Blacklist (spatial)}
   go_to_candidate_room:        # a candidate of unknown room: go closer so QSSR learns it
     leaf: {type: GoToCandidateRoom}
+  reconsider_suspended:        # nothing left to explore: the least sure spatial "no" gets a try
+    leaf: {type: ReconsiderSuspended}
   sufficient:                  # SE; else up to 3 repositions (VS); else the best-s view
     selector:
       name: Sufficient?
@@ -83,6 +85,7 @@ subtrees:
         - when: {granularity: [room, region], node: {subtree: go_to_candidate_room}}
         - slot: before_explore  # your behaviours go here (build_tree(..., slots={...}))
         - leaf: {type: Explore}
+        - when: {granularity: [room, region], node: {subtree: reconsider_suspended}}
         - leaf: {type: GiveUp}
 root:
   sequence:
