@@ -58,6 +58,9 @@ RAY_COLOUR = (255, 255, 0)
 _NONE_COLOUR = (0, 0, 0, 0)  # class 0 ("no room" / "unobserved"): transparent
 MAX_RAYS = 30
 SNAPSHOT_MAX_WIDTH = 960
+#: Every room snapshot is letterboxed onto this fixed (width, height) canvas: rerun's viewer
+#: decodes an entity's ``EncodedImage`` sequence like a video stream, whose size may not change.
+SNAPSHOT_CANVAS = (960, 360)
 
 
 # -- what the helpers read (structural: the real services, or hand-made test objects) ---------
@@ -254,6 +257,25 @@ def stitch_frames(frames: Sequence[npt.NDArray[Any]], max_width: int = SNAPSHOT_
         scale = max_width / out.shape[1]
         size = (max_width, max(1, round(out.shape[0] * scale)))
         out = np.asarray(cv2.resize(out, size, interpolation=cv2.INTER_AREA), np.uint8)
+    return out
+
+
+def fit_canvas(rgb: U8, canvas: tuple[int, int] = SNAPSHOT_CANVAS) -> U8:
+    """``rgb`` scaled down (never up) to fit ``canvas = (width, height)``, on black, top-left.
+
+    So that every image of an entity has the same size whatever the frame count.
+    """
+    w, h = canvas
+    a = np.ascontiguousarray(np.asarray(rgb)[..., :3], dtype=np.uint8)
+    scale = min(1.0, w / a.shape[1], h / a.shape[0])
+    if scale < 1.0:
+        size = (
+            max(1, min(w, round(a.shape[1] * scale))),
+            max(1, min(h, round(a.shape[0] * scale))),
+        )
+        a = np.asarray(cv2.resize(a, size, interpolation=cv2.INTER_AREA), np.uint8)
+    out: U8 = np.zeros((h, w, 3), dtype=np.uint8)
+    out[: a.shape[0], : a.shape[1]] = a
     return out
 
 

@@ -13,11 +13,12 @@ Entity paths (see ``docs/watching.md``):
 
 * ``camera/rgb`` (JPEG), ``camera/depth`` (uint16 millimetres, PNG, downsampled),
   ``camera/detections`` (boxes labelled ``"label score"``, one stable colour per label);
-* ``map/occupancy`` (unknown / explored / navigable / obstacle as one RGB image),
-  ``map/value``, ``map/height`` (colourised), ``map/spec`` (the grid and crop used) — logged
-  on the first step, whenever the grid grows and every ``map_every`` steps;
-  ``map/frontiers``, ``map/candidates``, ``map/agent``, ``map/trajectory``, ``map/path`` —
-  every step, in the pixel frame of the last logged map image;
+* ``map/occupancy`` (unknown / explored / navigable / obstacle), ``map/value``,
+  ``map/height`` (colourised) as palette images (``SegmentationImage`` + a static
+  ``AnnotationContext``), ``map/spec`` (the grid and crop used) — logged on the first step,
+  whenever the grid grows and every ``map_every`` steps;
+  ``map/frontiers``, ``map/candidates``, ``map/agent``, ``map/heading``, ``map/trajectory``,
+  ``map/path`` — every step, in the pixel frame of the last logged map image;
 * ``tree/text`` (markdown), ``tree/graph`` (graph nodes + directed edges), ``events`` and
   ``blackboard`` (text logs), ``stats/model_calls``, ``stats/frontiers``,
   ``stats/candidates`` (scalars);
@@ -32,6 +33,27 @@ agent's grid, flipped so +y is up. A world point ``(x, y)`` is drawn at column
 centres land on pixel centres). The grid grows during an episode, which moves its origin;
 every overlay is therefore re-logged in the frame of the most recent map image — the whole
 trajectory included — so nothing old is drawn in a stale frame.
+
+Why palette images for the maps: the crop widens as the agent explores, so the map images
+change size during an episode. Rerun's viewer decodes a sequence of ``EncodedImage`` (PNG,
+JPEG) like a video stream, whose coded dimensions may not change ("The video stream codec
+details of /map/occupancy changed … This is not supported"); raw images may change size
+freely. A palette image (one byte per cell: a class id whose colour the entity's static
+``AnnotationContext`` gives) is also the smallest raw form — about a quarter of the PNGs in
+the file once rerun's LZ4 chunk compression is applied. ``EncodedImage`` is kept only where
+the size never changes: the camera frames, and room snapshots letterboxed onto a fixed
+canvas (:func:`~sapnav_bt.viz.qssr_avv_layers.fit_canvas`).
+
+Why these batching choices (``rerun rrd stats`` warns "This recording may be unoptimized"
+when a file has many more chunks than its lower bound): a file-only recorder flushes its
+chunk batcher by size only (``FILE_BATCHER``: 2 MiB per entity, no time-based flush), so
+every entity lands in as few chunks as its bytes allow; the scalar series are buffered and
+written with ``send_columns`` (one chunk per series); each entity gets one archetype per
+step with the same components every time (an empty batch instead of a ``Clear``, the agent's
+heading on its own entity), because rows with different components cannot share a chunk;
+the colour legends are logged once, ``static=True``. A recorder that streams to a live
+viewer (``spawn=True``) flushes every ``LIVE_FLUSH_S`` seconds instead, so the viewer keeps
+up; its file has more, smaller chunks (``rerun rrd optimize`` merges them).
 """
 
 from __future__ import annotations
@@ -40,6 +62,7 @@ import logging
 import math
 import uuid
 import zlib
+from datetime import timedelta
 from pathlib import Path
 from types import TracebackType
 from typing import Any
@@ -49,6 +72,7 @@ import numpy as np
 import numpy.typing as npt
 import rerun as rr
 import rerun.blueprint as rrb
+import rerun.blueprint.archetypes as rrba
 
 from ..avv.service import AVV
 from ..core.errors import InputError
@@ -59,7 +83,14 @@ from ..mapping.world import WorldModel
 from ..qssr.service import QSSR
 from ..trees.agent import NavAgent
 from . import qssr_avv_layers as qa
-from .tree_display import status_colour, status_map, status_markdown, tree_to_graph
+from .tree_display import (
+    NodeBox,
+    status_colour,
+    status_map,
+    status_markdown,
+    tree_layout,
+    tree_to_graph,
+)
 
 log = logging.getLogger(__name__)
 
@@ -81,6 +112,24 @@ _TRAJ_COLOUR = (0, 160, 255)
 _PATH_COLOUR = (60, 220, 60)
 _REPR_MAX = 200
 
+#: Occupancy palette: class id → (label, colour). Class 0 is never drawn.
+OCCUPANCY_CLASSES: dict[int, tuple[str, tuple[int, int, int]]] = {
+    1: ("unknown", _OCC_UNKNOWN),
+    2: ("explored, not navigable", _OCC_EXPLORED),
+    3: ("navigable", _OCC_NAVIGABLE),
+    4: ("obstacle", _OCC_OBSTACLE),
+}
+#: Value and height maps: class 1 = unknown (grey), classes 2..255 = ``COLOUR_BINS`` bins of
+#: the layer's colour range (the range of the current image is in ``map/spec``).
+COLOUR_BINS = 254
+#: Batcher of a file-only recorder: flush an entity's rows when they reach 2 MiB (rerun's
+#: chunk-size target), never on a timer (a day-long tick), so chunks are as few as possible.
+FILE_BATCHER_BYTES = 2 * 1024 * 1024
+#: Flush period of a recorder streaming to a live viewer (``spawn=True``), and how many
+#: buffered scalar rows it sends at a time, so the viewer's plots keep up.
+LIVE_FLUSH_S = 0.5
+LIVE_SERIES_ROWS = 10
+
 
 def label_colour(label: str) -> tuple[int, int, int]:
     """A colour per class label, stable across steps, runs and machines (CRC32 of the label)."""
@@ -92,41 +141,43 @@ def _short(value: object) -> str:
     return text if len(text) <= _REPR_MAX else text[: _REPR_MAX - 1] + "…"
 
 
-def _log_map_png(rec: rr.RecordingStream, path: str, image: npt.NDArray[np.uint8]) -> None:
-    """Log a map layer as a lossless PNG, drawn with nearest-neighbour magnification."""
-    rec.log(
-        path,
-        rr.EncodedImage(
-            contents=_png(image),
-            media_type="image/png",
-            magnification_filter=rr.components.MagnificationFilter.Nearest,
-            draw_order=0.0,
-        ),
-    )
-
-
-def _png(rgb: U8) -> bytes:
-    ok, buf = cv2.imencode(".png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
-    if not ok:  # pragma: no cover - cv2 encodes any uint8 image
-        raise RuntimeError("PNG encoding failed")
-    return bytes(buf.tobytes())
-
-
-def _colourise(
-    values: npt.NDArray[Any], known: npt.NDArray[np.bool_], colormap: int
+def _binned(
+    values: npt.NDArray[Any], known: npt.NDArray[np.bool_]
 ) -> tuple[U8, tuple[float, float]]:
-    """Known cells through a cv2 colour map (normalised to their own range), others grey."""
-    out = np.empty((*values.shape, 3), dtype=np.uint8)
-    out[:] = _OCC_UNKNOWN
+    """Known cells → classes ``2..COLOUR_BINS+1`` over their own range, unknown → class 1."""
+    out = np.ones(values.shape, dtype=np.uint8)
     if not known.any():
         return out, (0.0, 0.0)
     v = values[known].astype(np.float64)
     lo, hi = float(v.min()), float(v.max())
-    scale = 255.0 / (hi - lo) if hi > lo else 0.0
-    q = np.clip((values.astype(np.float64) - lo) * scale, 0, 255).astype(np.uint8)
-    coloured = cv2.applyColorMap(q, colormap)[:, :, ::-1]
-    out[known] = coloured[known]
+    scale = (COLOUR_BINS - 1) / (hi - lo) if hi > lo else 0.0
+    q = np.clip(np.rint((values.astype(np.float64) - lo) * scale), 0, COLOUR_BINS - 1)
+    out[known] = (q[known] + 2).astype(np.uint8)
     return out, (lo, hi)
+
+
+def colour_legend(name: str, colormap: int) -> rr.AnnotationContext:
+    """The static palette of a binned layer: class 1 grey "unknown", 2.. a cv2 colour map."""
+    lut = cv2.applyColorMap(
+        np.rint(np.linspace(0, 255, COLOUR_BINS)).astype(np.uint8).reshape(-1, 1), colormap
+    )[:, 0, ::-1]
+    infos = [rr.AnnotationInfo(id=1, label=f"{name}: unknown", color=_OCC_UNKNOWN)]
+    infos += [
+        rr.AnnotationInfo(
+            id=k + 2,
+            label=f"{name}: bin {k}/{COLOUR_BINS - 1} of the range in map/spec",
+            color=tuple(int(c) for c in lut[k]),
+        )
+        for k in range(COLOUR_BINS)
+    ]
+    return rr.AnnotationContext(infos)
+
+
+def occupancy_legend() -> rr.AnnotationContext:
+    """The static palette of ``map/occupancy``."""
+    return rr.AnnotationContext(
+        [rr.AnnotationInfo(id=k, label=lab, color=c) for k, (lab, c) in OCCUPANCY_CLASSES.items()]
+    )
 
 
 class _MapFrame:
@@ -161,9 +212,13 @@ class EpisodeRecorder:
     coexist in one process (parallel episodes, tests). ``path`` is the ``.rrd`` file to
     write; ``spawn=True`` also (or instead) streams to a freshly spawned viewer. Maps are
     logged on the first step, when the grid grows and every ``map_every`` steps (and once
-    more at :meth:`close` when stale), cropped to the explored area, as PNGs; camera images
-    as JPEG (``jpeg_quality``) and depth as lossless PNG at ``1/depth_downsample`` size —
-    that is what keeps a 500-step recording in the tens of megabytes.
+    more at :meth:`close` when stale), cropped to the explored area, as palette images;
+    camera images as JPEG (``jpeg_quality``, also used for room snapshots) and depth as
+    lossless PNG at ``1/depth_downsample`` size — that is what keeps a 500-step 640×480
+    recording under 12 MB (docs/watching.md has the measurements).
+
+    Raises :class:`~sapnav_bt.core.errors.InputError` naming the option when ``map_every``
+    < 1, ``jpeg_quality`` outside [1, 100], ``depth_downsample`` < 1 or ``crop_margin_m`` < 0.
     """
 
     def __init__(
@@ -186,13 +241,23 @@ class EpisodeRecorder:
             raise InputError(f"must be in [1, 100], got {jpeg_quality}", field="jpeg_quality")
         if depth_downsample < 1:
             raise InputError(f"must be >= 1, got {depth_downsample}", field="depth_downsample")
+        if not math.isfinite(crop_margin_m) or crop_margin_m < 0:
+            raise InputError(
+                f"must be a finite number >= 0, got {crop_margin_m}", field="crop_margin_m"
+            )
         self.path = Path(path) if path is not None else None
         self.tree_name = tree_name
         self.map_every = map_every
         self.jpeg_quality = jpeg_quality
         self.depth_downsample = depth_downsample
         self.crop_margin_m = crop_margin_m
-        self.rec = rr.RecordingStream(app_id, recording_id=uuid.uuid4())
+        # size-only flushing for files, a short tick when a live viewer watches (see module doc)
+        tick = timedelta(seconds=LIVE_FLUSH_S) if spawn else timedelta(days=1)
+        self._series_rows = LIVE_SERIES_ROWS if spawn else None
+        batcher = rr.ChunkBatcherConfig(
+            flush_tick=tick, flush_num_bytes=FILE_BATCHER_BYTES, flush_num_rows=1 << 40
+        )
+        self.rec = rr.RecordingStream(app_id, recording_id=uuid.uuid4(), batcher_config=batcher)
         blueprint = default_blueprint()
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -206,12 +271,18 @@ class EpisodeRecorder:
             self.rec.save(str(self.path), default_blueprint=blueprint)
         self._closed = False
         self._static_done = False
+        self._phi_legend_done = False
+        self._series: dict[str, tuple[list[int], list[float]]] = {}
         self.steps_logged = 0
         self._reset_episode_state()
 
     # -- state -------------------------------------------------------------------------
     def _reset_episode_state(self) -> None:
+        if getattr(self, "_series", None):
+            self._flush_series()  # keep every series chunk sorted by step
         self._root: object | None = None
+        self._graph_root: object | None = None
+        self._layout: dict[str, NodeBox] = {}
         self._frame: _MapFrame | None = None
         self._crop_world: tuple[float, float, float, float] | None = None
         self._last_map_step: int | None = None
@@ -285,6 +356,32 @@ class EpisodeRecorder:
         self._static_done = True
         title = f"sapnav-bt episode — tree {self.tree_name}" if self.tree_name else "sapnav-bt"
         self.rec.log("tree/title", rr.TextDocument(title), static=True)
+        # the maps' colour legends never change: logged once, static
+        self.rec.log("map/occupancy", occupancy_legend(), static=True)
+        self.rec.log("map/value", colour_legend("value", cv2.COLORMAP_VIRIDIS), static=True)
+        self.rec.log("map/height", colour_legend("height", cv2.COLORMAP_TURBO), static=True)
+
+    # -- scalar series: buffered, sent with send_columns --------------------------------
+    def _scalar(self, path: str, step: int, value: float) -> None:
+        """Buffer one value of a scalar series (sent by :meth:`_flush_series`)."""
+        steps, values = self._series.setdefault(path, ([], []))
+        steps.append(step)
+        values.append(value)
+        if self._series_rows is not None and len(steps) >= self._series_rows:
+            self._flush_series(path)
+
+    def _flush_series(self, only: str | None = None) -> None:
+        """Send the buffered series (or just ``only``) as columns: one chunk per series."""
+        for path in [only] if only is not None else list(self._series):
+            steps, values = self._series.get(path, ([], []))
+            if not steps:
+                continue
+            self.rec.send_columns(
+                path,
+                indexes=[rr.TimeColumn("step", sequence=steps)],
+                columns=rr.Scalars.columns(scalars=values),
+            )
+            self._series[path] = ([], [])
 
     def _log_camera(self, obs: Observation, nav: NavAgent | None) -> None:
         rec = self.rec
@@ -304,18 +401,16 @@ class EpisodeRecorder:
                 rr.EncodedDepthImage(png.tobytes(), media_type="image/png", meter=1000.0),
             )
         dets = nav.world.last_detections if nav is not None and nav.world is not None else []
-        if dets:
-            rec.log(
-                "camera/detections",
-                rr.Boxes2D(
-                    array=np.array([d.box for d in dets], dtype=np.float32),
-                    array_format=rr.Box2DFormat.XYXY,
-                    labels=[f"{d.label} {d.score:.2f}" for d in dets],
-                    colors=[label_colour(d.label) for d in dets],
-                ),
-            )
-        else:
-            rec.log("camera/detections", rr.Clear(recursive=False))
+        # an empty batch (not a Clear) when there are none: the same components every step
+        rec.log(
+            "camera/detections",
+            rr.Boxes2D(
+                array=np.array([d.box for d in dets], dtype=np.float32).reshape(-1, 4),
+                array_format=rr.Box2DFormat.XYXY,
+                labels=[f"{d.label} {d.score:.2f}" for d in dets],
+                colors=np.array([label_colour(d.label) for d in dets], np.uint8).reshape(-1, 3),
+            ),
+        )
 
     def _log_tree(self, step: int, action_name: str, nav: NavAgent) -> None:
         rec = self.rec
@@ -326,14 +421,20 @@ class EpisodeRecorder:
             rr.TextDocument(status_markdown(root, nav.tree_name), media_type=rr.MediaType.MARKDOWN),
         )
         nodes, edges = tree_to_graph(root)
+        if root is not self._graph_root:  # a new tree: lay it out, log its edges once
+            self._layout = tree_layout(root)
+            self._graph_root = root
+            rec.log("tree/graph", rr.GraphEdges(edges=edges, graph_type="directed"))
+        boxes = [self._layout[n[0]] for n in nodes]
         rec.log(
             "tree/graph",
             rr.GraphNodes(
                 node_ids=[n[0] for n in nodes],
                 labels=[n[1] for n in nodes],
                 colors=[status_colour(n[2]) for n in nodes],
+                positions=[(b.x, b.y) for b in boxes],
+                show_labels=True,
             ),
-            rr.GraphEdges(edges=edges, graph_type="directed"),
         )
         now = status_map(root)
         for nid, (name, status, feedback) in now.items():
@@ -374,14 +475,14 @@ class EpisodeRecorder:
             self._prev_events = len(events)
 
     def _log_stats(self, nav: NavAgent) -> None:
-        rec = self.rec
         world = nav.world
-        rec.log("stats/model_calls", rr.Scalars(float(sum(nav.model_calls().values()))))
+        step = self._last_step
+        self._scalar("stats/model_calls", step, float(sum(nav.model_calls().values())))
         if world is not None:
             fronts = _cached_frontiers(world)
             if fronts is not None:
-                rec.log("stats/frontiers", rr.Scalars(float(len(fronts))))
-            rec.log("stats/candidates", rr.Scalars(float(len(world.objects.candidates()))))
+                self._scalar("stats/frontiers", step, float(len(fronts)))
+            self._scalar("stats/candidates", step, float(len(world.objects.candidates())))
 
     # -- maps --------------------------------------------------------------------------
     def _map_due(self, step: int, spec: GridSpec) -> bool:
@@ -443,24 +544,23 @@ class EpisodeRecorder:
             return np.asarray(m[name][win])[::-1]
 
         rec = self.rec
-        occ = np.empty((frame.r1 - frame.r0, frame.c1 - frame.c0, 3), dtype=np.uint8)
-        occ[:] = _OCC_UNKNOWN
-        occ[layer("explored")] = _OCC_EXPLORED
-        occ[layer("navigable")] = _OCC_NAVIGABLE
-        occ[layer("obstacle")] = _OCC_OBSTACLE
-        _log_map_png(rec, "map/occupancy", occ)
+        # palette images (class ids, colours from the static legends): raw images may change
+        # size as the crop widens, encoded ones may not (see the module docstring)
+        occ = np.ones((frame.r1 - frame.r0, frame.c1 - frame.c0), dtype=np.uint8)
+        occ[layer("explored")] = 2
+        occ[layer("navigable")] = 3
+        occ[layer("obstacle")] = 4
+        rec.log("map/occupancy", rr.SegmentationImage(occ, opacity=1.0, draw_order=0.0))
         value_range = (0.0, 0.0)
         if "value" in m and "value_conf" in m:
             val = layer("value")
             val2 = val[..., 0] if val.ndim == 3 else val
-            img, value_range = _colourise(val2, layer("value_conf") > 0, cv2.COLORMAP_VIRIDIS)
-            _log_map_png(rec, "map/value", img)
+            img, value_range = _binned(val2, layer("value_conf") > 0)
+            rec.log("map/value", rr.SegmentationImage(img, opacity=1.0, draw_order=0.0))
         height_range = (0.0, 0.0)
         if "height" in m and "height_known" in m:
-            img, height_range = _colourise(
-                layer("height"), layer("height_known").astype(bool), cv2.COLORMAP_TURBO
-            )
-            _log_map_png(rec, "map/height", img)
+            img, height_range = _binned(layer("height"), layer("height_known").astype(bool))
+            rec.log("map/height", rr.SegmentationImage(img, opacity=1.0, draw_order=0.0))
         rec.log(
             "map/spec",
             rr.TextDocument(
@@ -489,63 +589,54 @@ class EpisodeRecorder:
                 draw_order=5.0,
             ),
         )
+        # every overlay: one archetype per step with the same components (an empty batch
+        # rather than a Clear), so an entity's rows share chunks
         path = world.last_path
+        strips = []
         if path is not None and len(path.waypoints) >= 2:
             wp = np.array(path.waypoints, dtype=np.float64)
-            rec.log(
-                "map/path",
-                rr.LineStrips2D(
-                    [frame.to_px(wp[:, 0], wp[:, 1])],
-                    colors=[_PATH_COLOUR],
-                    radii=[0.5],
-                    draw_order=6.0,
-                ),
-            )
-        else:
-            rec.log("map/path", rr.Clear(recursive=False))
+            strips = [frame.to_px(wp[:, 0], wp[:, 1])]
+        rec.log(
+            "map/path",
+            rr.LineStrips2D(strips, colors=[_PATH_COLOUR], radii=[0.5], draw_order=6.0),
+        )
         fronts = _cached_frontiers(world)
         if fronts is not None:  # computed by the tree this step; otherwise keep the last ones
             self._frontiers = [(f.id, f.waypoint) for f in fronts]
-        if self._frontiers:
-            fw = np.array([xy for _, xy in self._frontiers], dtype=np.float64)
-            rec.log(
-                "map/frontiers",
-                rr.Points2D(
-                    frame.to_px(fw[:, 0], fw[:, 1]),
-                    labels=[str(fid) for fid, _ in self._frontiers],
-                    colors=[_FRONTIER_COLOUR],
-                    radii=[2.5],
-                    draw_order=7.0,
-                ),
-            )
-        else:
-            rec.log("map/frontiers", rr.Clear(recursive=False))
+        fw = np.array([xy for _, xy in self._frontiers], dtype=np.float64).reshape(-1, 2)
+        rec.log(
+            "map/frontiers",
+            rr.Points2D(
+                frame.to_px(fw[:, 0], fw[:, 1]),
+                labels=[str(fid) for fid, _ in self._frontiers],
+                colors=[_FRONTIER_COLOUR],
+                radii=[2.5],
+                draw_order=7.0,
+            ),
+        )
         cands = world.objects.candidates()
-        if cands:
-            cw = np.array([c.centre for c in cands], dtype=np.float64)
-            rec.log(
-                "map/candidates",
-                rr.Points2D(
-                    frame.to_px(cw[:, 0], cw[:, 1]),
-                    labels=[f"{c.id}:{c.label}" for c in cands],
-                    colors=[
-                        _GREY if world.is_blacklisted(c.id) else label_colour(c.label)
-                        for c in cands
-                    ],
-                    radii=[3.0],
-                    draw_order=8.0,
-                ),
-            )
-        else:
-            rec.log("map/candidates", rr.Clear(recursive=False))
+        cw = np.array([c.centre for c in cands], dtype=np.float64).reshape(-1, 2)
+        rec.log(
+            "map/candidates",
+            rr.Points2D(
+                frame.to_px(cw[:, 0], cw[:, 1]),
+                labels=[f"{c.id}:{c.label}" for c in cands],
+                colors=np.array(
+                    [_GREY if world.is_blacklisted(c.id) else label_colour(c.label) for c in cands],
+                    dtype=np.uint8,
+                ).reshape(-1, 3),
+                radii=[3.0],
+                draw_order=8.0,
+            ),
+        )
         pose = obs.pose
         here = frame.to_px([pose.x], [pose.y])
         length = 0.5 / frame.spec.resolution  # half a metre, in pixels
         # +y is up in the image, so a heading's v component is negated.
         vec = np.array([[math.cos(pose.yaw) * length, -math.sin(pose.yaw) * length]])
+        rec.log("map/agent", rr.Points2D(here, colors=[_AGENT_COLOUR], radii=[3.0], draw_order=9.0))
         rec.log(
-            "map/agent",
-            rr.Points2D(here, colors=[_AGENT_COLOUR], radii=[3.0], draw_order=9.0),
+            "map/heading",
             rr.Arrows2D(
                 origins=here, vectors=vec, colors=[_AGENT_COLOUR], radii=[0.8], draw_order=9.0
             ),
@@ -601,12 +692,11 @@ class EpisodeRecorder:
         if fresh and field is not None:
             phi = qa.class_image(np.asarray(field.argmax_map()[win])[::-1])
             psig = zlib.crc32(phi.tobytes()) ^ hash((frame.r0, frame.r1, frame.c0, frame.c1))
+            if not self._phi_legend_done:  # the vocabulary never changes: static, once
+                rec.log("map/phi", qa.phi_context(field.room_types), static=True)
+                self._phi_legend_done = True
             if psig != self._phi_sig:
-                rec.log(
-                    "map/phi",
-                    qa.phi_context(field.room_types),
-                    rr.SegmentationImage(phi, opacity=0.5, draw_order=1.0),
-                )
+                rec.log("map/phi", rr.SegmentationImage(phi, opacity=0.5, draw_order=1.0))
                 self._phi_sig = psig
         for record in qssr.memory.records():
             done = self._snap_counts.get(record.room_id, 0)
@@ -614,7 +704,8 @@ class EpisodeRecorder:
                 at = min(int(snap.step), step)
                 rec.set_time("step", sequence=at)
                 if snap.frames:
-                    img = qa.stitch_frames([np.asarray(f.rgb) for f in snap.frames])
+                    # on a fixed canvas: an EncodedImage entity may not change size
+                    img = qa.fit_canvas(qa.stitch_frames([np.asarray(f.rgb) for f in snap.frames]))
                     # draw order = step: in the snapshots view the latest one is on top
                     enc = qa.jpeg(img, self.jpeg_quality, draw_order=float(at))
                     rec.log(f"snapshots/room_{record.room_id}", enc)
@@ -645,8 +736,8 @@ class EpisodeRecorder:
         for line in lines:
             rec.log("events", rr.TextLog(line, level=rr.TextLogLevel.INFO))
         if scores:
-            rec.log("avv/sufficiency", rr.Scalars(float(scores[-1][1])))
-        rec.log("avv/tau", rr.Scalars(float(avv.tau)))
+            self._scalar("avv/sufficiency", self._last_step, float(scores[-1][1]))
+        self._scalar("avv/tau", self._last_step, float(avv.tau))
 
     # -- closing -----------------------------------------------------------------------
     def close(self) -> None:
@@ -663,6 +754,7 @@ class EpisodeRecorder:
             self.rec.set_time("step", sequence=self._last_step)
             self._log_map_images(self._last_step, self._trajectory[-1], nav)
             self._log_services(self._last_step, nav, fresh=True)
+        self._flush_series()
         self._closed = True
         try:
             self.rec.flush()
@@ -738,6 +830,7 @@ def default_blueprint() -> rrb.Blueprint:
         "map/frontiers",
         "map/candidates",
         "map/agent",
+        "map/heading",
         "map/trajectory",
         "map/path",
         "map/doors",
@@ -745,7 +838,7 @@ def default_blueprint() -> rrb.Blueprint:
         "map/v_star",
         "map/rays",
     ]
-    rooms = ["map/doors", "map/room_labels", "map/agent", "map/trajectory"]
+    rooms = ["map/doors", "map/room_labels", "map/agent", "map/heading", "map/trajectory"]
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
@@ -768,7 +861,7 @@ def default_blueprint() -> rrb.Blueprint:
                     rrb.Spatial2DView(
                         name="height map",
                         origin="map",
-                        contents=["map/height", "map/agent", "map/trajectory"],
+                        contents=["map/height", "map/agent", "map/heading", "map/trajectory"],
                     ),
                     rrb.Spatial2DView(
                         name="rooms", origin="map", contents=["map/occupancy", "map/rooms", *rooms]
@@ -780,7 +873,16 @@ def default_blueprint() -> rrb.Blueprint:
                 ),
             ),
             rrb.Vertical(
-                rrb.GraphView(name="tree", origin="tree/graph"),
+                # the recorder lays the tree out itself: no forces move the nodes
+                rrb.GraphView(
+                    name="tree",
+                    origin="tree/graph",
+                    force_link=rrba.ForceLink(enabled=False),
+                    force_many_body=rrba.ForceManyBody(enabled=False),
+                    force_position=rrba.ForcePosition(enabled=False),
+                    force_collision_radius=rrba.ForceCollisionRadius(enabled=False),
+                    force_center=rrba.ForceCenter(enabled=False),
+                ),
                 rrb.Tabs(
                     rrb.TextDocumentView(name="tree text", origin="tree/text"),
                     rrb.TextLogView(name="events", origin="events"),

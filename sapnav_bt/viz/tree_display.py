@@ -7,6 +7,10 @@ module only reads a py_trees tree (``root.iterate()``, ``node.children``, ``node
 
 Node ids are the behaviours' ``id`` (a ``uuid.UUID``) as strings: names may repeat inside a
 tree, ids never do, and they stay the same for the whole episode (one tree per episode).
+
+:func:`tree_layout` places the nodes as a tidy top-down tree (root on top, children left to
+right in tree order, each parent centred over its children), because a graph viewer's
+force-directed layout turns a 40-node behaviour tree into an unreadable tangle.
 """
 
 from __future__ import annotations
@@ -89,6 +93,89 @@ def tree_to_graph(
         edges.extend((node_id(node), node_id(child)) for child in children)
         stack.extend(reversed(children))
     return nodes, edges
+
+
+#: Estimated size of a node's label box in a graph viewer, in viewer units (≈ pixels at
+#: zoom 1): ``CHAR_WIDTH`` per character plus ``BOX_PADDING``, ``BOX_HEIGHT`` tall. Rerun's
+#: graph view draws a labelled node as its text in a box; the estimate is generous so the
+#: real boxes (whose font metrics the recorder cannot know) fit inside the laid-out ones.
+CHAR_WIDTH = 7.5
+BOX_PADDING = 16.0
+BOX_HEIGHT = 24.0
+#: Horizontal gap between neighbouring subtrees and vertical distance between levels.
+H_GAP = 16.0
+LEVEL_HEIGHT = 70.0
+
+
+@dataclass(frozen=True)
+class NodeBox:
+    """Where a node is drawn: centre ``(x, y)`` (y grows downwards, root at 0), width, height."""
+
+    id: str
+    x: float
+    y: float
+    width: float
+    height: float
+
+    def overlaps(self, other: NodeBox) -> bool:
+        """Whether the two boxes share any interior point."""
+        return (
+            abs(self.x - other.x) * 2 < self.width + other.width
+            and abs(self.y - other.y) * 2 < self.height + other.height
+        )
+
+
+def box_width(label: str) -> float:
+    """The estimated width of a node box showing ``label`` (see ``CHAR_WIDTH``)."""
+    return CHAR_WIDTH * len(label) + BOX_PADDING
+
+
+def tree_layout(root: Behaviour) -> dict[str, NodeBox]:
+    """Tidy top-down positions for every node under ``root``, keyed by :func:`node_id`.
+
+        Each subtree gets a horizontal interval as wide as the larger of its own box and its
+        children's intervals side by side (``H_GAP`` apart); the children's block is centred in
+        it and the node is centred over its children (over its own interval when it is a leaf;
+    moved just enough to stay inside its interval when its name is wider than its children).
+        Intervals of different subtrees never overlap and every level sits ``LEVEL_HEIGHT``
+        below its parent's (more than ``BOX_HEIGHT``), so no two boxes overlap, every parent is
+        above its children, and the children are ordered left to right as in the tree. The
+        positions depend only on the tree's shape and names (not on statuses), so a recorder
+        logs the same layout at every tick.
+    """
+    widths: dict[int, float] = {}
+
+    def measure(node: Behaviour) -> float:
+        children = list(node.children)
+        inner = sum(measure(c) for c in children) + H_GAP * max(len(children) - 1, 0)
+        w = max(box_width(str(node.name)), inner)
+        widths[id(node)] = w
+        return w
+
+    out: dict[str, NodeBox] = {}
+
+    def place(node: Behaviour, left: float, depth: int) -> None:
+        w = widths[id(node)]
+        children = list(node.children)
+        y = depth * LEVEL_HEIGHT
+        if not children:
+            x = left + w / 2
+        else:
+            inner = sum(widths[id(c)] for c in children) + H_GAP * (len(children) - 1)
+            cursor = left + (w - inner) / 2
+            centres = []
+            for c in children:
+                place(c, cursor, depth + 1)
+                centres.append(out[node_id(c)].x)
+                cursor += widths[id(c)] + H_GAP
+            # over its children, but never outside its own interval (a wide name)
+            bw = box_width(str(node.name))
+            x = min(max((centres[0] + centres[-1]) / 2, left + bw / 2), left + w - bw / 2)
+        out[node_id(node)] = NodeBox(node_id(node), x, y, box_width(str(node.name)), BOX_HEIGHT)
+
+    measure(root)
+    place(root, -widths[id(root)] / 2, 0)
+    return out
 
 
 def status_map(root: Behaviour) -> dict[str, tuple[str, str, str]]:
