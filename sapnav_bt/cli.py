@@ -256,6 +256,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     cfg = _with_perception_flags(
         SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig(), args
     )
+    if not args.record and (
+        args.record_jpeg_quality is not None or args.record_map_every is not None
+    ):
+        raise SapNavError("--record-jpeg-quality and --record-map-every need --record FILE.rrd")
     if getattr(args, "mission", None):
         return _run_missions(args, cfg)
     replay = _replay_episode(args, cfg)
@@ -381,7 +385,16 @@ def _run_one(args: argparse.Namespace, cfg: Any, env: Any, episode: Any) -> int:
     if args.record:
         from .viz.recording import EpisodeRecorder
 
-        recorder = EpisodeRecorder(args.record, tree_name=args.tree)
+        recorder = EpisodeRecorder(
+            args.record,
+            tree_name=args.tree,
+            jpeg_quality=(
+                RECORD_JPEG_QUALITY
+                if args.record_jpeg_quality is None
+                else args.record_jpeg_quality
+            ),
+            map_every=RECORD_MAP_EVERY if args.record_map_every is None else args.record_map_every,
+        )
     print(
         f"episode {episode.episode_id}: {episode.instruction!r} "
         f"({episode.granularity.value}, {episode.geodesic_distance:.1f} m from the goal)"
@@ -602,6 +615,33 @@ def _seed(text: str) -> int:
     return value
 
 
+#: ``sapnav run --record`` defaults (the recorder's own): camera JPEG quality, map period.
+RECORD_JPEG_QUALITY = 75
+RECORD_MAP_EVERY = 5
+
+
+def _jpeg_quality(text: str) -> int:
+    """A JPEG quality, an integer in [1, 100]."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {_clip(text)!r}") from None
+    if not 1 <= value <= 100:
+        raise argparse.ArgumentTypeError(f"a JPEG quality is in [1, 100], got {value}")
+    return value
+
+
+def _map_every(text: str) -> int:
+    """A period in steps, an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {_clip(text)!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"maps are logged at most every step (1), got {value}")
+    return value
+
+
 def _instruction(text: str) -> str:
     """A non-empty instruction of bounded length."""
     if not text.strip():
@@ -743,6 +783,22 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--seed", type=_seed, default=0, help="episode seed")
     r.add_argument(
         "--record", type=_file_with((".rrd",)), default=None, help="write a rerun recording"
+    )
+    r.add_argument(
+        "--record-jpeg-quality",
+        type=_jpeg_quality,
+        default=None,
+        metavar="Q",
+        help=f"camera and snapshot JPEG quality in the recording, 1-100 "
+        f"(default {RECORD_JPEG_QUALITY}; lower is smaller)",
+    )
+    r.add_argument(
+        "--record-map-every",
+        type=_map_every,
+        default=None,
+        metavar="N",
+        help=f"log the map images every N steps (and when the map grows; "
+        f"default {RECORD_MAP_EVERY}; higher is smaller)",
     )
     r.add_argument(
         "--topdown", type=_file_with((".png",)), default=None, help="write a top-down PNG"
