@@ -233,3 +233,19 @@ def test_the_hf_backend_without_its_extra_is_a_one_line_error(
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "needs the hf extra (torch not installed)" in err[0]
+
+
+def test_recording_options_are_validated(capsys: pytest.CaptureFixture[str]) -> None:
+    """--record-jpeg-quality / --record-map-every: bad values and use without --record fail."""
+    for args, needle in (
+        (["--record", "x.rrd", "--record-jpeg-quality", "0"], "a JPEG quality is in [1, 100]"),
+        (["--record", "x.rrd", "--record-jpeg-quality", "high"], "not an integer"),
+        (["--record", "x.rrd", "--record-map-every", "0"], "--record-map-every"),
+    ):
+        with pytest.raises(SystemExit) as info:
+            main(["run", *args])
+        assert info.value.code == 2
+        err = capsys.readouterr().err
+        assert needle in err and err.count("\n") == 1
+    assert main(["run", "--record-map-every", "3"]) == 2
+    assert "need --record FILE.rrd" in capsys.readouterr().err

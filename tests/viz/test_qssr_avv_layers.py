@@ -200,6 +200,13 @@ def test_class_image_and_stitching() -> None:
     img = qa.stitch_frames(frames)
     assert img.shape[1] <= qa.SNAPSHOT_MAX_WIDTH and img.shape[2] == 3
     assert qa.stitch_frames(frames[:2]).shape == (120, 320, 3)
+    # every snapshot lands on one fixed canvas (an EncodedImage entity may not change size)
+    w, h = qa.SNAPSHOT_CANVAS
+    for n in (1, 2, 5, 12):
+        canvas = qa.fit_canvas(qa.stitch_frames(frames[:n]))
+        assert canvas.shape == (h, w, 3)
+    big = qa.fit_canvas(np.full((720, 2000, 3), 200, np.uint8))
+    assert big.shape == (h, w, 3) and big[0, 0, 0] == 200 and big[-1, -1, 0] == 0
 
 
 @dataclass
