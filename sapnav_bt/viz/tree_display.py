@@ -104,7 +104,7 @@ BOX_PADDING = 16.0
 BOX_HEIGHT = 24.0
 #: Horizontal gap between neighbouring subtrees and vertical distance between levels.
 H_GAP = 16.0
-LEVEL_HEIGHT = 70.0
+LEVEL_HEIGHT = 110.0
 
 
 @dataclass(frozen=True)
