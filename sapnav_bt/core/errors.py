@@ -69,6 +69,22 @@ class TreeError(SapNavError):
     """A behaviour tree is malformed or misbehaved (e.g. a tick that produced no action)."""
 
 
+class RobotError(SapNavError):
+    """Talking to a robot (rosbridge, a bag) failed, or its safety layer halted the episode."""
+
+
+class RobotConnectionError(RobotError):
+    """The rosbridge connection is down, or sensor data did not arrive in time."""
+
+
+class RobotHaltedError(RobotError):
+    """The robot was halted by its safety layer (e-stop, stale sensors): the tree stops."""
+
+
+class MessageError(InputError):
+    """A ROS message is malformed (encoding, size, NaN): rejected, never turned into data."""
+
+
 def format_pydantic_error(exc: Exception) -> str:
     """Render a pydantic ``ValidationError`` as ``loc: message`` lines (one per problem)."""
     errors = getattr(exc, "errors", None)
