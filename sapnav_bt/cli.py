@@ -13,6 +13,12 @@ Subcommands:
                                              tree variants side by side over a suite
   sapnav tree list | show NAME|FILE.yaml [--granularity L] [--format F] [--out FILE] | schema
                                              registered trees, one tree drawn, the file schema
+  sapnav robot --rosbridge ws://HOST:9090 --instruction TEXT [--robot-profile FILE] ...
+                                             one episode on a ROS 2 robot (docs/robot.md)
+  sapnav replay BAG --instruction TEXT [--robot-profile FILE] [--record FILE.rrd]
+                                             the agent open loop over a ROS 2 bag
+  sapnav sim serve --rosbridge PORT [--house SEED|FILE] ...
+                                             the simulator as a rosbridge robot (the test robot)
 
 The CLI decides what the user sees: it prints results; the package itself only logs.
 """
@@ -424,6 +430,201 @@ def _run_one(args: argparse.Namespace, cfg: Any, env: Any, episode: Any) -> int:
     return 0 if result.error is None else 1
 
 
+def _robot_profile(args: argparse.Namespace) -> Any:
+    """The ``--robot-profile`` file (default: the shipped example) with ``--mode`` applied."""
+    from .robot.profile import RobotProfile, load_profile
+
+    profile = load_profile(args.robot_profile)
+    mode = getattr(args, "mode", None)
+    if mode:
+        motion = profile.motion.model_copy(update={"mode": mode})
+        profile = RobotProfile.model_validate({**profile.model_dump(), "motion": motion})
+    return profile
+
+
+def _robot_config(args: argparse.Namespace) -> Any:
+    """The config for a robot or replay run: real perception only (no ground truth there)."""
+    from .core.config import SapNavConfig
+
+    cfg = _with_perception_flags(
+        SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig(), args
+    )
+    if cfg.perception.backend == "sim":
+        raise SapNavError(
+            "simulated perception reads simulator ground truth, which a robot or a bag does "
+            "not have: use --perception openai (with --vlm-url) or --perception hf "
+            "(docs/robot.md)"
+        )
+    return cfg
+
+
+def _robot_tree(args: argparse.Namespace) -> str:
+    from .trees.builders import tree_names
+
+    if args.tree.endswith((".yaml", ".yml")):
+        from .trees.files import register_tree_file
+
+        args.tree = register_tree_file(args.tree, name=args.tree, replace=True)
+    if args.tree not in tree_names():
+        raise SapNavError(
+            f"--tree: unknown tree {args.tree!r}; choose from {', '.join(tree_names())}"
+        )
+    return str(args.tree)
+
+
+def cmd_robot(args: argparse.Namespace) -> int:
+    """Run one episode on a ROS 2 robot through rosbridge; the robot is stopped on any exit."""
+    from .core.types import Pose
+    from .eval.runner import run_episode
+    from .perception.factory import make_perception
+    from .perception.parser import RuleBasedParser
+    from .robot.env import RobotEnv, robot_episode
+    from .robot.link import RoslibpyLink
+    from .trees.agent import NavAgent
+
+    tree = _robot_tree(args)
+    profile = _robot_profile(args)
+    cfg = _robot_config(args)
+    goal = RuleBasedParser().parse(args.instruction)
+    episode = robot_episode(args.instruction, goal, Pose(x=0.0, y=0.0), max_steps=args.max_steps)
+    link = RoslibpyLink(
+        args.rosbridge,
+        connect_timeout=profile.safety.frame_timeout_s,
+        reconnect_initial=profile.safety.reconnect_initial_s,
+        reconnect_max=profile.safety.reconnect_max_s,
+    )
+    env = RobotEnv(profile, link)
+    recorder = None
+    try:
+        agent = NavAgent(
+            tree, make_perception(cfg), env.intrinsics, cfg, env.camera_height, env.depth_range
+        )
+        if args.record:
+            from .viz.recording import EpisodeRecorder
+
+            recorder = EpisodeRecorder(args.record, tree_name=tree)
+            recorder.attach(agent)
+        print(
+            f"robot {profile.name} at {args.rosbridge} ({profile.motion.mode} mode): "
+            f"{args.instruction!r}"
+        )
+        result = run_episode(env, agent, episode)
+        agent.close()
+    finally:
+        env.close()  # zero velocity, goals cancelled: whatever happened above
+        if recorder is not None:
+            recorder.close()
+    print(f"steps: {result.steps}   path length (odometry): {result.path_length:.2f} m")
+    print(f"stop called: {result.stop_called}   halted: {env.halted or 'no'}")
+    if result.error:
+        print(f"outcome: error ({result.error})")
+    if args.record:
+        print(f"wrote {args.record}")
+    return 0 if result.error is None else 1
+
+
+def cmd_replay(args: argparse.Namespace) -> int:
+    """Run the agent open loop over a ROS 2 bag and record what it would have decided."""
+    from collections import Counter
+
+    from .core.types import Pose
+    from .perception.factory import make_perception
+    from .perception.parser import RuleBasedParser
+    from .robot.bag import read_frames, replay
+    from .robot.env import robot_episode
+    from .trees.agent import NavAgent
+    from .viz.recording import EpisodeRecorder
+
+    tree = _robot_tree(args)
+    profile = _robot_profile(args)
+    cfg = _robot_config(args)
+    bag = read_frames(args.bag, profile)
+    first = bag.frames[0].pose
+    goal = RuleBasedParser().parse(args.instruction)
+    episode = robot_episode(args.instruction, goal, Pose(x=first.x, y=first.y, yaw=first.yaw))
+    agent = NavAgent(
+        tree,
+        make_perception(cfg),
+        bag.intrinsics,
+        cfg,
+        profile.camera.height_m,
+        (profile.camera.min_depth, profile.camera.max_depth),
+    )
+    with EpisodeRecorder(args.record, tree_name=tree) as recorder:
+        recorder.attach(agent)
+        steps = replay(bag.frames, bag.intrinsics, agent, episode, stop_at_stop=not args.all)
+    agent.close()
+    counts = Counter(s.action.name for s in steps)
+    print(
+        f"{args.bag}: {len(bag.frames)} frames, {len(steps)} decisions "
+        f"({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))})"
+    )
+    stop = next((s for s in steps if s.action.name == "STOP"), None)
+    print(f"first STOP: step {stop.step}" if stop is not None else "no STOP")
+    print(f"wrote {args.record}")
+    return 0
+
+
+def cmd_sim_serve(args: argparse.Namespace) -> int:
+    """Serve one simulator episode as a rosbridge robot until it ends or Ctrl-C."""
+    from .core.config import SapNavConfig
+    from .core.types import Granularity, HouseRef
+    from .eval.metrics import episode_result_from_env
+    from .eval.rosbridge_server import LoopbackRosbridge
+    from .perception.parser import RuleBasedParser
+    from .sim.env import SimEnv
+    from .sim.episodes import episode_for_goal, generate_episodes
+
+    cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
+    profile = _robot_profile(args)
+    house, seed, path = _load_house(args.house)
+    ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
+    if args.instruction:
+        goal = RuleBasedParser().parse(args.instruction)
+        try:
+            episode = episode_for_goal(
+                house, args.instruction, goal, seed=args.seed, house_ref=ref, config=cfg
+            )
+        except ValueError as exc:
+            raise SapNavError(str(exc)) from exc
+    else:
+        level = Granularity(args.granularity)
+        found = generate_episodes(
+            house, 1, seed=args.seed, house_ref=ref, config=cfg, levels=(level,)
+        )
+        if not found:
+            raise SapNavError(f"house {house.name} has no {level.value}-level episode")
+        episode = found[0]
+    env = SimEnv(cfg, house_loader=lambda _ref: house)
+    server = LoopbackRosbridge(
+        env,
+        episode,
+        profile,
+        host=args.host,
+        port=args.rosbridge,
+        heartbeat_hz=args.heartbeat,
+        depth_encoding=args.depth_encoding,
+    )
+    server.start()
+    print(
+        f"serving {episode.episode_id} at {server.url}: {episode.instruction!r} "
+        f"({episode.geodesic_distance:.1f} m); Ctrl-C to end"
+    )
+    try:
+        while not server.finished.wait(0.5):
+            pass
+    except KeyboardInterrupt:
+        print("interrupted")
+    finally:
+        server.stop()
+    r = episode_result_from_env(env, episode)
+    print(
+        f"steps: {r.steps}   stop called: {r.stop_called}   success: {r.success}   "
+        f"distance to goal: {r.distance_to_goal:.2f} m"
+    )
+    return 0
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     """Run tree variants over a suite or episode file; print where results went and the SR/SPL
     tables."""
@@ -687,6 +888,21 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--list", action="store_true", help="print the rooms and objects (no pictures)")
     s.set_defaults(func=cmd_sim_show)
 
+    sv = sim.add_parser("serve", help="the simulator as a rosbridge robot (docs/robot.md)")
+    sv.add_argument("--rosbridge", type=int, required=True, metavar="PORT", help="port (0: any)")
+    sv.add_argument("--host", default="127.0.0.1", help="address to listen on")
+    sv.add_argument("--house", default="0", help="generator seed or house file (default 0)")
+    sv.add_argument(
+        "--granularity", default="scene", choices=["scene", "room", "region", "instance"]
+    )
+    sv.add_argument("--instruction", type=_instruction, default=None)
+    sv.add_argument("--seed", type=_seed, default=0, help="episode seed")
+    sv.add_argument("--config", default=None, help="SapNavConfig YAML (camera settings)")
+    sv.add_argument("--robot-profile", default=None, help="topic names (default: the example)")
+    sv.add_argument("--heartbeat", type=float, default=5.0, help="republish rate (Hz)")
+    sv.add_argument("--depth-encoding", choices=["32FC1", "16UC1"], default="32FC1")
+    sv.set_defaults(func=cmd_sim_serve, mode=None)
+
     ep = sub.add_parser("episodes", help="episode files").add_subparsers(
         dest="episodes_command", required=True
     )
@@ -788,6 +1004,40 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--quiet", action="store_true", help="no progress bar")
     _perception_flags(b)
     b.set_defaults(func=cmd_bench)
+    rb = sub.add_parser("robot", help="one episode on a ROS 2 robot through rosbridge")
+    rb.add_argument("--rosbridge", required=True, help="ws://HOST:9090 (rosbridge_server)")
+    rb.add_argument("--instruction", type=_instruction, required=True)
+    rb.add_argument("--robot-profile", default=None, help="robot profile YAML (docs/robot.md)")
+    rb.add_argument(
+        "--mode",
+        choices=["discrete", "waypoint"],
+        default=None,
+        help="override the profile's motion.mode",
+    )
+    rb.add_argument("--tree", default="vlfm", help="tree name or tree file (.yaml)")
+    rb.add_argument("--config", default=None, help="SapNavConfig YAML")
+    rb.add_argument("--max-steps", type=int, default=500, help="action budget")
+    rb.add_argument(
+        "--record", type=_file_with((".rrd",)), default=None, help="write a rerun recording"
+    )
+    _perception_flags(rb)
+    rb.set_defaults(func=cmd_robot)
+
+    rp = sub.add_parser("replay", help="the agent open loop over a ROS 2 bag")
+    rp.add_argument("bag", help="rosbag2 folder (sqlite3 or MCAP) or .mcap file")
+    rp.add_argument("--instruction", type=_instruction, required=True)
+    rp.add_argument("--robot-profile", default=None, help="robot profile YAML (docs/robot.md)")
+    rp.add_argument("--tree", default="vlfm", help="tree name or tree file (.yaml)")
+    rp.add_argument("--config", default=None, help="SapNavConfig YAML")
+    rp.add_argument(
+        "--record",
+        type=_file_with((".rrd",)),
+        default="replay.rrd",
+        help="the rerun recording to write (default replay.rrd)",
+    )
+    rp.add_argument("--all", action="store_true", help="go on after the agent's first STOP")
+    _perception_flags(rp)
+    rp.set_defaults(func=cmd_replay, mode=None)
     t = sub.add_parser("tree", help="behaviour trees: list, show, file schema").add_subparsers(
         dest="tree_command", required=True
     )

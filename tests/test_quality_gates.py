@@ -16,7 +16,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PKG = ROOT / "sapnav_bt"
-AGENT_PACKAGES = ("mapping", "qssr", "avv", "behaviours", "trees", "blackboard")
+AGENT_PACKAGES = ("mapping", "qssr", "avv", "behaviours", "trees", "blackboard", "robot")
 
 
 def _tool(name: str) -> list[str]:

@@ -110,9 +110,7 @@ class LoopbackRosbridge:
         with self._lock:
             obs = self.env.reset(self.episode)
             self._render(obs)
-        self._server = serve(
-            self._handle, self.host, self._port, compression=None, max_size=None
-        )
+        self._server = serve(self._handle, self.host, self._port, compression=None, max_size=None)
         for target, name in ((self._server.serve_forever, "serve"), (self._heartbeat, "beat")):
             t = threading.Thread(target=target, name=f"loopback-rosbridge-{name}", daemon=True)
             t.start()
@@ -190,7 +188,10 @@ class LoopbackRosbridge:
         pose = env.odometry_pose
         if p.topics.odometry is not None:
             msgs.append(
-                (p.topics.odometry, codecs.encode_odometry(pose, stamp, p.frames.odom, p.frames.base))
+                (
+                    p.topics.odometry,
+                    codecs.encode_odometry(pose, stamp, p.frames.odom, p.frames.base),
+                )
             )
         else:
             msgs.append((p.topics.tf, codecs.encode_tf(pose, stamp, p.frames.odom, p.frames.base)))
@@ -198,9 +199,7 @@ class LoopbackRosbridge:
             (p.topics.depth, codecs.encode_depth(depth, stamp, cam, encoding=self.depth_encoding))
         )
         msgs.append((p.topics.color, codecs.encode_color(rgb, stamp, cam)))
-        self._frame = [
-            (t, json.dumps({"op": "publish", "topic": t, "msg": m})) for t, m in msgs
-        ]
+        self._frame = [(t, json.dumps({"op": "publish", "topic": t, "msg": m})) for t, m in msgs]
         self._priv[stamp] = priv
         while len(self._priv) > 4096:
             self._priv.popitem(last=False)
@@ -355,7 +354,9 @@ class LoopbackRosbridge:
         gid, name = str(msg.get("id")), msg.get("action")
 
         def reply(op: str, values: dict[str, Any], **extra: Any) -> None:
-            self._send(ws, json.dumps({"op": op, "id": gid, "action": name, "values": values, **extra}))
+            self._send(
+                ws, json.dumps({"op": op, "id": gid, "action": name, "values": values, **extra})
+            )
 
         try:
             goal = codecs.decode_navigate_goal(msg.get("args") or {})
@@ -380,8 +381,10 @@ class LoopbackRosbridge:
             reply(
                 "action_feedback",
                 {
-                    "current_pose": {"header": codecs.header(self._stamp, "odom"),
-                                     "pose": codecs.pose_dict(here)},
+                    "current_pose": {
+                        "header": codecs.header(self._stamp, "odom"),
+                        "pose": codecs.pose_dict(here),
+                    },
                     "distance_remaining": here.distance_to(goal),
                     "number_of_recoveries": 0,
                 },

@@ -30,7 +30,16 @@ _LAZY = {
     "load_profile": ".profile",
 }
 
-__all__ = sorted(_LAZY)
+__all__ = [
+    "Frame",
+    "FrameSynchronizer",
+    "RobotEnv",
+    "RobotProfile",
+    "RosLink",
+    "RoslibpyLink",
+    "example_profile_path",
+    "load_profile",
+]
 
 
 def __getattr__(name: str) -> Any:

@@ -95,7 +95,7 @@ def message_bytes(data: Any, name: str = "data") -> bytes | memoryview:
     if isinstance(data, np.ndarray):
         if data.dtype != np.uint8:
             raise MessageError(f"expected uint8 data, got {data.dtype}", field=name)
-        return memoryview(np.ascontiguousarray(data).reshape(-1))
+        return np.ascontiguousarray(data).reshape(-1).data
     if isinstance(data, list):
         try:
             arr = np.asarray(data, dtype=np.int64)
@@ -111,7 +111,12 @@ def _raw_image(msg: Any, bpp: int) -> np.ndarray[Any, np.dtype[np.uint8]]:
     """The pixel rows of an Image message as an H×(W·bpp) uint8 view (row padding dropped)."""
     h = _int(field(msg, "height"), "height", 1, MAX_SIDE)
     w = _int(field(msg, "width"), "width", 1, MAX_SIDE)
-    step = _int(field(msg, "step"), "step", w * bpp, w * bpp * 4 + 64)
+    step = _int(field(msg, "step"), "step", 1, w * bpp * 4 + 64)
+    if step < w * bpp:
+        raise MessageError(
+            f"row length {step} bytes is less than width × bytes per pixel = {w} × {bpp}",
+            field="step",
+        )
     buf = message_bytes(field(msg, "data"))
     if len(buf) != step * h:
         raise MessageError(
@@ -443,7 +448,10 @@ def decode_twist(msg: Any) -> tuple[float, float]:
 
 def encode_navigate_goal(pose: Pose, stamp: float, frame_id: str) -> dict[str, Any]:
     """A ``nav2_msgs/action/NavigateToPose`` goal dict (the default behaviour tree)."""
-    return {"pose": {"header": header(stamp, frame_id), "pose": pose_dict(pose)}, "behavior_tree": ""}
+    return {
+        "pose": {"header": header(stamp, frame_id), "pose": pose_dict(pose)},
+        "behavior_tree": "",
+    }
 
 
 def decode_navigate_goal(goal: Any) -> Pose:

@@ -38,6 +38,7 @@ offers one, so simulated perception can run through the bridge in tests.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import threading
@@ -53,7 +54,16 @@ from ..core.errors import (
     RobotHaltedError,
 )
 from ..core.sanitize import sanitize_observation
-from ..core.types import Action, Episode, Intrinsics, Observation, Pose, wrap_angle
+from ..core.types import (
+    Action,
+    Episode,
+    Goal,
+    HouseRef,
+    Intrinsics,
+    Observation,
+    Pose,
+    wrap_angle,
+)
 from . import codecs
 from .link import LAUNCH_HINT, RosLink
 from .profile import RobotProfile
@@ -176,7 +186,9 @@ class RobotEnv:
     def _handle_info(self, msg: dict[str, Any]) -> None:
         intr = codecs.intrinsics_from_camera_info(msg)
         if self._intrinsics is not None and intr != self._intrinsics:
-            log.warning("camera intrinsics changed: %s -> %s (kept the first)", self._intrinsics, intr)
+            log.warning(
+                "camera intrinsics changed: %s -> %s (kept the first)", self._intrinsics, intr
+            )
             return
         self._intrinsics = intr
         self._info_ready.set()
@@ -244,7 +256,9 @@ class RobotEnv:
                 log.warning("e-stop released (the halted episode stays halted)")
             self._estop_active = False
         else:
-            self._reject(str(self.profile.topics.estop), MessageError("expected a bool", field="data"))
+            self._reject(
+                str(self.profile.topics.estop), MessageError("expected a bool", field="data")
+            )
 
     # -- safety -------------------------------------------------------------------------------
     def _watch(self, period: float) -> None:
@@ -357,7 +371,7 @@ class RobotEnv:
             fresh = self._sync.latest(newer_than=self._last_stamp)
             if fresh is not None:
                 obs = self._try_observe(fresh) or obs
-            return Observation(obs.rgb, obs.depth, obs.pose, self._steps, obs.privileged)
+            return dataclasses.replace(obs, step=self._steps)
         self._abort.clear()
         self._moving.set()
         try:
@@ -462,10 +476,7 @@ class RobotEnv:
         while not self._abort.is_set():
             cur = self._sync.latest_pose()
             pose = p0 if cur is None else cur[1]
-            if linear:
-                progress = pose.distance_to(p0)
-            else:
-                progress = abs(wrap_angle(pose.yaw - p0.yaw))
+            progress = pose.distance_to(p0) if linear else abs(wrap_angle(pose.yaw - p0.yaw))
             if progress >= amount - tol:
                 return
             if time.monotonic() > deadline:
@@ -544,7 +555,9 @@ class RobotEnv:
         newer_than = self._last_stamp
         while True:
             left = deadline - time.monotonic()
-            frame = self._sync.wait(max(left, 0.0), newer_than=newer_than, received_after=received_after)
+            frame = self._sync.wait(
+                max(left, 0.0), newer_than=newer_than, received_after=received_after
+            )
             if frame is None:
                 up = "up" if self._link.connected else "down"
                 raise RobotConnectionError(
@@ -558,3 +571,32 @@ class RobotEnv:
             if obs is not None:
                 return obs
             newer_than = frame.stamp
+
+
+def robot_episode(
+    instruction: str,
+    goal: Goal,
+    start: Pose,
+    *,
+    max_steps: int = 500,
+    episode_id: str = "robot",
+) -> Episode:
+    """An :class:`Episode` for a robot run or a replay: no house, no known targets.
+
+    The runner and the agent need an episode; on a robot nothing about the targets is
+    known, so ``target_ids`` / ``view_points`` are placeholders (the start position) that
+    nothing reads (``distance_to_goal`` is ``nan``), marked ``info["robot"] = True``.
+    """
+    return Episode(
+        episode_id=episode_id,
+        house=HouseRef(path="robot"),
+        start=start,
+        instruction=instruction,
+        granularity=goal.granularity,
+        goal=goal,
+        target_ids=("unknown",),
+        view_points=((start.x, start.y),),
+        geodesic_distance=0.0,
+        max_steps=max_steps,
+        info={"robot": True},
+    )

@@ -166,15 +166,18 @@ class RoslibpyLink:
                 client = self._roslibpy.ActionClient(self._ros, action, action_type)
                 self._actions[action] = client
 
+        def code(status: Any, default: int) -> int:
+            value = getattr(status, "value", status)
+            return int(value) if isinstance(value, int) else default
+
         def result(res: Any) -> None:
-            status = res.get("status")
-            on_result(int(getattr(status, "value", status or 0)), dict(res.get("values") or {}))
+            on_result(code(res.get("status"), 0), dict(res.get("values") or {}))
 
         def failed(res: Any) -> None:
-            status = res.get("status") if isinstance(res, dict) else None
-            values = res.get("values") if isinstance(res, dict) else {"error": str(res)}
-            code = int(getattr(status, "value", status or 6))
-            on_result(code, dict(values or {}))
+            if isinstance(res, dict) or hasattr(res, "get"):
+                on_result(code(res.get("status"), 6), dict(res.get("values") or {}))
+            else:
+                on_result(6, {"error": str(res)})
 
         def feedback(fb: Any) -> None:
             on_feedback(dict(fb))

@@ -1,0 +1,220 @@
+"""End to end through the loopback rosbridge server: the same episode as the direct run, in
+both action modes, and the safety behaviour (stale sensors, a dropped connection, malformed
+messages, the e-stop, an interrupt inside a move)."""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from typing import Any
+
+import pytest
+
+from sapnav_bt.core.errors import RobotConnectionError, RobotHaltedError
+from sapnav_bt.core.types import Action
+
+pytestmark = pytest.mark.timeout(120)
+
+
+def _sim_result(server: Any) -> Any:
+    from sapnav_bt.eval.metrics import episode_result_from_env
+
+    return episode_result_from_env(server.env, server.episode)
+
+
+@pytest.mark.parametrize(
+    "motion",
+    [
+        {"mode": "discrete", "discrete_control": "odometry"},
+        {"mode": "discrete", "discrete_control": "timed", "topics": {"odometry": None}},
+        {"mode": "waypoint"},
+    ],
+    ids=["discrete-odometry", "discrete-timed-tf", "waypoint"],
+)
+def test_episode_through_the_bridge_matches_the_direct_run(
+    bridge: Any, profile_for: Any, direct: Any, run_through: Any, motion: dict[str, Any]
+) -> None:
+    assert direct.result.success and 10 < direct.result.steps < 60  # a short, easy episode
+    server, env = bridge(profile_for(**dict(motion)))
+    result, actions = run_through(server, env)
+    assert result.error is None, result.error
+    assert actions == list(direct.actions)  # the same decisions, step by step
+    assert server.actions == list(direct.actions)  # and the simulator applied exactly them
+    sim = _sim_result(server)
+    assert sim.success == direct.result.success
+    assert sim.steps == direct.result.steps
+    assert math.isclose(sim.path_length, direct.result.path_length)
+    assert math.isclose(sim.distance_to_goal, direct.result.distance_to_goal)
+    assert result.stop_called and result.steps == direct.result.steps
+    assert math.isnan(env.distance_to_goal())  # no ground truth on the robot side
+    if motion["mode"] == "waypoint":
+        assert len(server.goals) == sum(a != Action.STOP for a in actions)
+        assert all(status == 4 or blocked for (_, _, status), blocked in _goal_outcomes(server))
+        assert server.twists and all(v == 0 and w == 0 for _, v, w in server.twists)
+    else:
+        assert not server.goals
+        assert any(v > 0 for _, v, _ in server.twists)
+        assert max(abs(v) for _, v, _ in server.twists) <= 2.5  # the profile's speed
+    assert server.twists[-1][1:] == (0.0, 0.0)  # left stopped
+
+
+def _goal_outcomes(server: Any) -> list[tuple[Any, bool]]:
+    """Each goal with whether its move was blocked (a collision aborts the goal)."""
+    return [(g, g[2] == 6) for g in server.goals]
+
+
+def _start(env: Any, episode: Any) -> Any:
+    return env.reset(episode)
+
+
+def test_stale_sensors_stop_the_robot_and_it_resumes(
+    bridge: Any, profile_for: Any, episode: Any
+) -> None:
+    # a slow timed forward move (1 s) so the fault lands inside it
+    profile = profile_for(
+        discrete_control="timed", linear_speed=0.25, safety={"stale_after_s": 0.3}
+    )
+    server, env = bridge(profile, heartbeat_hz=20.0)
+    _start(env, episode)
+    server.pause_sensors(True)
+    paused = time.monotonic()
+    resumed: list[float] = []
+
+    def resume_later() -> None:
+        time.sleep(1.5)
+        resumed.append(time.monotonic())
+        server.pause_sensors(False)
+
+    import threading
+
+    threading.Thread(target=resume_later, daemon=True).start()
+    obs = env.step(Action.MOVE_FORWARD)
+    assert env.watchdog_stops == 1
+    zero = [t for t, v, w in server.twists if v == 0 and w == 0 and t > paused]
+    assert zero, "the watchdog sent no zero twist"
+    assert 0.25 < zero[0] - paused < 0.3 + 0.4  # stale_after_s, plus the watchdog period
+    moving_after = [t for t, v, _ in server.twists if v > 0 and zero[0] < t < resumed[0]]
+    assert not moving_after  # nothing moved it again while the sensors were stale
+    assert obs.step == 1  # the step returned once fresh data came back
+
+
+def test_sensors_that_never_come_back_end_the_step_with_a_clear_error(
+    bridge: Any, profile_for: Any, episode: Any
+) -> None:
+    profile = profile_for(
+        discrete_control="timed",
+        linear_speed=0.25,
+        safety={"stale_after_s": 0.3, "frame_timeout_s": 1.0},
+    )
+    server, env = bridge(profile)
+    _start(env, episode)
+    server.pause_sensors(True)
+    with pytest.raises(RobotConnectionError, match="no fresh synchronised RGB-D frame"):
+        env.step(Action.MOVE_FORWARD)
+    assert server.twists[-1][1:] == (0.0, 0.0)
+
+
+def test_a_dropped_connection_reconnects_and_the_episode_goes_on(
+    bridge: Any, profile_for: Any, episode: Any, caplog: pytest.LogCaptureFixture
+) -> None:
+    server, env = bridge(profile_for())
+    first = _start(env, episode)
+    with caplog.at_level(logging.INFO, logger="sapnav_bt.robot"):
+        assert server.drop_connections() == 1
+        deadline = time.monotonic() + 10
+        while server.connections == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert server.connections == 1, "the bridge did not reconnect"
+        obs = env.step(Action.TURN_LEFT)
+    assert obs.step == 1
+    assert obs.pose.yaw == pytest.approx(first.pose.yaw + math.radians(30))
+    assert server.actions == [Action.TURN_LEFT]
+    assert "connection to" in caplog.text and "lost: reconnecting" in caplog.text
+
+
+@pytest.mark.parametrize(
+    ("topic", "bad", "expected"),
+    [
+        ("color", {"encoding": "yuv422"}, "unsupported colour encoding 'yuv422'"),
+        ("color", {"height": 121}, "bytes, expected step × height"),
+        ("color", {"width": 161}, "less than width × bytes per pixel"),
+        ("depth", {"data": "not base64!"}, "not valid base64"),
+        ("odometry", {"nan_pose": True}, "not finite"),
+    ],
+)
+def test_malformed_messages_are_rejected_with_a_clear_log_line(
+    bridge: Any,
+    profile_for: Any,
+    episode: Any,
+    caplog: pytest.LogCaptureFixture,
+    topic: str,
+    bad: dict[str, Any],
+    expected: str,
+) -> None:
+    import json
+
+    server, env = bridge(profile_for())
+    _start(env, episode)
+    frame = dict(server.frames())
+    name = getattr(env.profile.topics, topic)
+    msg = json.loads(frame[name])["msg"]
+    if bad.get("nan_pose"):
+        msg["pose"]["pose"]["position"]["x"] = math.nan
+        msg["header"]["stamp"]["sec"] += 100  # newer than everything: would be used
+    else:
+        msg.update(bad)
+    with caplog.at_level(logging.WARNING, logger="sapnav_bt.robot"):
+        server.publish_raw(name, msg)
+        deadline = time.monotonic() + 5
+        while not env.rejected.get(name) and time.monotonic() < deadline:
+            time.sleep(0.02)
+    assert env.rejected.get(name) == 1
+    assert f"rejected a message on {name}" in caplog.text and expected in caplog.text
+    obs = env.step(Action.TURN_RIGHT)  # and the bridge goes on
+    assert obs.step == 1 and math.isfinite(obs.pose.x)
+
+
+def test_the_estop_halts_the_tree_and_stops_the_robot(
+    bridge: Any, profile_for: Any, episode: Any
+) -> None:
+    server, env = bridge(profile_for())
+    _start(env, episode)
+    server.publish_raw(env.profile.topics.estop, {"data": True})
+    deadline = time.monotonic() + 5
+    while env.halted is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    with pytest.raises(RobotHaltedError, match="e-stop"):
+        env.step(Action.MOVE_FORWARD)
+    assert env.done
+    assert server.actions == []  # the move never reached the robot
+    assert server.twists and server.twists[-1][1:] == (0.0, 0.0)
+    with pytest.raises(RobotHaltedError, match="release it"):
+        env.reset(episode)  # still pressed: no new episode
+
+
+def test_an_interrupt_inside_a_move_leaves_the_robot_stopped(
+    bridge: Any, profile_for: Any, episode: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    server, env = bridge(profile_for(discrete_control="timed", linear_speed=0.25))
+    _start(env, episode)
+    sent = {"n": 0}
+    real_sleep = time.sleep
+
+    def interrupting_sleep(seconds: float) -> None:  # Ctrl-C during the move
+        sent["n"] += 1
+        if sent["n"] == 3:
+            raise KeyboardInterrupt
+        real_sleep(seconds)
+
+    monkeypatch.setattr("sapnav_bt.robot.env.time.sleep", interrupting_sleep)
+    with pytest.raises(KeyboardInterrupt):
+        env.step(Action.MOVE_FORWARD)
+    monkeypatch.undo()
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline and (not server.twists or server.twists[-1][1] != 0):
+        time.sleep(0.02)
+    assert any(v > 0 for _, v, _ in server.twists)
+    assert server.twists[-1][1:] == (0.0, 0.0)
+    env.close()
+    assert server.twists[-1][1:] == (0.0, 0.0)
