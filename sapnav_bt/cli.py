@@ -443,7 +443,7 @@ def _robot_profile(args: argparse.Namespace) -> Any:
 
 
 def _robot_config(args: argparse.Namespace) -> Any:
-    """The config for a robot or replay run: real perception only (no ground truth there)."""
+    """The config for a robot or replay run (``--config`` with the perception flags)."""
     from .core.config import SapNavConfig
 
     cfg = _with_perception_flags(
@@ -452,10 +452,40 @@ def _robot_config(args: argparse.Namespace) -> Any:
     if cfg.perception.backend == "sim":
         raise SapNavError(
             "simulated perception reads simulator ground truth, which a robot or a bag does "
-            "not have: use --perception openai (with --vlm-url) or --perception hf "
-            "(docs/robot.md)"
+            "not have: use --perception hf (perception.hf names the detector, scene_encoder "
+            "and image_text models) with --vlm-url for the VLM queries (docs/robot.md)"
         )
     return cfg
+
+
+def _robot_perception(cfg: Any) -> Any:
+    """The configured suite, refused when any part of it is simulated (it would need the
+    ground truth a robot does not have: every such part is named)."""
+    from .perception.factory import make_perception
+
+    suite = make_perception(cfg)
+    parts = (
+        "detector",
+        "room_classifier",
+        "region_matcher",
+        "sufficiency_scorer",
+        "verifier",
+        "scene_encoder",
+        "image_text",
+    )
+    simulated = [
+        p
+        for p in parts
+        if type(getattr(suite, p)).__module__.startswith("sapnav_bt.perception.sim")
+    ]
+    if simulated:
+        raise SapNavError(
+            f"perception: {', '.join(simulated)} would be simulated, which needs simulator "
+            "ground truth a robot or a bag does not have; name real models in perception.hf "
+            "(detector, scene_encoder, image_text; docs/real-models.md) and use --vlm-url for "
+            "the rest (docs/robot.md)"
+        )
+    return suite
 
 
 def _robot_tree(args: argparse.Namespace) -> str:
@@ -476,7 +506,6 @@ def cmd_robot(args: argparse.Namespace) -> int:
     """Run one episode on a ROS 2 robot through rosbridge; the robot is stopped on any exit."""
     from .core.types import Pose
     from .eval.runner import run_episode
-    from .perception.factory import make_perception
     from .perception.parser import RuleBasedParser
     from .robot.env import RobotEnv, robot_episode
     from .robot.link import RoslibpyLink
@@ -485,6 +514,7 @@ def cmd_robot(args: argparse.Namespace) -> int:
     tree = _robot_tree(args)
     profile = _robot_profile(args)
     cfg = _robot_config(args)
+    suite = _robot_perception(cfg)  # refused before anything connects
     goal = RuleBasedParser().parse(args.instruction)
     episode = robot_episode(args.instruction, goal, Pose(x=0.0, y=0.0), max_steps=args.max_steps)
     link = RoslibpyLink(
@@ -496,9 +526,7 @@ def cmd_robot(args: argparse.Namespace) -> int:
     env = RobotEnv(profile, link)
     recorder = None
     try:
-        agent = NavAgent(
-            tree, make_perception(cfg), env.intrinsics, cfg, env.camera_height, env.depth_range
-        )
+        agent = NavAgent(tree, suite, env.intrinsics, cfg, env.camera_height, env.depth_range)
         if args.record:
             from .viz.recording import EpisodeRecorder
 
@@ -528,7 +556,6 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from collections import Counter
 
     from .core.types import Pose
-    from .perception.factory import make_perception
     from .perception.parser import RuleBasedParser
     from .robot.bag import read_frames, replay
     from .robot.env import robot_episode
@@ -538,13 +565,14 @@ def cmd_replay(args: argparse.Namespace) -> int:
     tree = _robot_tree(args)
     profile = _robot_profile(args)
     cfg = _robot_config(args)
+    suite = _robot_perception(cfg)
     bag = read_frames(args.bag, profile)
     first = bag.frames[0].pose
     goal = RuleBasedParser().parse(args.instruction)
     episode = robot_episode(args.instruction, goal, Pose(x=first.x, y=first.y, yaw=first.yaw))
     agent = NavAgent(
         tree,
-        make_perception(cfg),
+        suite,
         bag.intrinsics,
         cfg,
         profile.camera.height_m,

@@ -18,7 +18,8 @@ answered with ``action_feedback`` / ``action_result``) over a websocket, and wra
   the goal, step forward, turn to its heading; a blocked step aborts), with feedback after
   every action and cancel honoured between actions;
 * ``"stop"`` on the status topic calls STOP in the simulator (how a robot run ends the
-  simulated episode, so its success can be measured).
+  simulated episode, so its success can be measured); ``"end"`` (the robot side's budget
+  ran out) ends serving without a STOP.
 
 Between actions it republishes the current frame at ``heartbeat_hz`` (same stamp), as a
 robot's sensors keep streaming. Fault injection for tests: :meth:`pause_sensors`,
@@ -301,6 +302,8 @@ class LoopbackRosbridge:
             with self._lock:
                 if not self.env.done:
                     self._apply(Action.STOP)
+        elif topic == p.status and isinstance(msg, dict) and msg.get("data") == "end":
+            self.finished.set()  # the robot side's budget ran out: no STOP
 
     def _on_twist(self, linear: float, angular: float) -> None:
         moving = abs(linear) > 1e-9 or abs(angular) > 1e-9

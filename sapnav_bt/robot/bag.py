@@ -236,6 +236,8 @@ def _typed(store: Any, msgtype: str, value: Any) -> Any:
     cls = store.types[msgtype]
     kwargs: dict[str, Any] = {}
     for f in dataclasses.fields(cls):
+        if f.name.startswith("__"):
+            continue  # __msgtype__ and other class-level markers
         v = value[f.name]
         ann = str(f.type)
         m = _NDARRAY.search(ann)
@@ -244,11 +246,11 @@ def _typed(store: Any, msgtype: str, value: Any) -> Any:
                 kwargs[f.name] = np.frombuffer(codecs.message_bytes(v), dtype=np.uint8).copy()
             else:
                 kwargs[f.name] = np.asarray(v, dtype=getattr(np, m.group(1)))
+        elif ann.strip("'\"").startswith("list["):
+            inner = ann.strip("'\"")[5:-1].strip("'\"").replace("__", "/")
+            kwargs[f.name] = [_typed(store, inner, x) for x in v]
         elif "__msg__" in ann:
             kwargs[f.name] = _typed(store, ann.strip("'\"").replace("__", "/"), v)
-        elif ann.startswith("list["):
-            inner = ann[5:-1].strip("'\"")
-            kwargs[f.name] = [_typed(store, inner.replace("__", "/"), x) for x in v]
         else:
             kwargs[f.name] = v
     return cls(**kwargs)

@@ -46,12 +46,11 @@ def field(msg: Any, name: str) -> Any:
 
 
 def _opt(msg: Any, *names: str) -> Any:
+    """The first of ``names`` the message has with a value other than ``None``."""
     for n in names:
-        if isinstance(msg, Mapping):
-            if n in msg:
-                return msg[n]
-        elif hasattr(msg, n):
-            return getattr(msg, n)
+        v = msg.get(n) if isinstance(msg, Mapping) else getattr(msg, n, None)
+        if v is not None:
+            return v
     return None
 
 

@@ -13,9 +13,9 @@ unchanged. Motion has two modes (``profile.motion.mode``):
   cancel on timeout.
 
 ``STOP`` publishes zero velocity, cancels any goal and publishes ``"stop"`` on the status
-topic. After a move the next observation is the newest frame received after the move ended
-(and stamped after the previous observation), so a lock-step simulator gives exactly the
-frames of a direct run.
+topic (``"end"`` when the step budget runs out). After a move the next observation is the
+newest frame received after the move ended (and stamped after the previous observation), so
+a lock-step simulator gives exactly the frames of a direct run.
 
 Safety, in this class and not in any tree (a tree only returns actions, it cannot reach
 ``cmd_vel``): a watchdog thread stops the robot (zero twist, goal cancelled) when sensor
@@ -364,9 +364,7 @@ class RobotEnv:
             self._stop_robot()
             self._stop_called = True
             self._done = True
-            status = self.profile.topics.status
-            if status is not None:
-                self._link.publish(status, STRING, {"data": "stop"})
+            self._status("stop")
             obs = self._last_obs
             fresh = self._sync.latest(newer_than=self._last_stamp)
             if fresh is not None:
@@ -393,7 +391,18 @@ class RobotEnv:
         obs = self._next_observation(received_after=done_at)
         if self._steps >= self._max_steps:
             self._done = True
+            self._status("end")
         return obs
+
+    def _status(self, text: str) -> None:
+        """Tell whoever listens on the status topic: ``stop`` (STOP called) or ``end`` (the
+        budget ran out). A simulator behind the bridge ends its episode on them."""
+        topic = self.profile.topics.status
+        if topic is not None:
+            try:
+                self._link.publish(topic, STRING, {"data": text})
+            except Exception as exc:
+                log.warning("could not publish on %s: %s", topic, exc)
 
     @property
     def done(self) -> bool:

@@ -33,6 +33,8 @@ motion:
   max_angular_speed: 1.2
   control_rate_hz: 20.0
   move_timeout_factor: 3.0                # odometry mode: give up after 3x the nominal time
+  position_tolerance_m: 0.02              # odometry mode: a move is done this close ...
+  yaw_tolerance_deg: 3.0                  # ... and a turn this close
   settle_s: 0.1                           # wait after a move before taking the next frame
   goal_timeout_s: 30.0                    # waypoint mode: cancel a goal after this long
 safety:
