@@ -508,7 +508,7 @@ def cmd_robot(args: argparse.Namespace) -> int:
     from .eval.runner import run_episode
     from .perception.parser import RuleBasedParser
     from .robot.env import RobotEnv, robot_episode
-    from .robot.link import RoslibpyLink
+    from .robot.link import make_link
     from .trees.agent import NavAgent
 
     tree = _robot_tree(args)
@@ -517,8 +517,9 @@ def cmd_robot(args: argparse.Namespace) -> int:
     suite = _robot_perception(cfg)  # refused before anything connects
     goal = RuleBasedParser().parse(args.instruction)
     episode = robot_episode(args.instruction, goal, Pose(x=0.0, y=0.0), max_steps=args.max_steps)
-    link = RoslibpyLink(
+    link = make_link(
         args.rosbridge,
+        profile.bridge.transport,
         connect_timeout=profile.safety.frame_timeout_s,
         reconnect_initial=profile.safety.reconnect_initial_s,
         reconnect_max=profile.safety.reconnect_max_s,

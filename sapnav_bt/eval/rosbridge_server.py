@@ -78,9 +78,9 @@ class LoopbackRosbridge:
         self.depth_encoding = depth_encoding
         self.max_goal_actions = max_goal_actions
         self._lock = threading.RLock()
-        self._subs: dict[str, list[tuple[Any, str]]] = {}
+        self._subs: dict[str, list[tuple[Any, str]]] = {}  # topic → (connection, compression)
         self._conns: dict[Any, threading.Lock] = {}
-        self._frame: list[tuple[str, str]] = []  # (topic, JSON publish message)
+        self._frame: list[tuple[str, str, bytes | None]] = []  # (topic, JSON, CBOR)
         self._stamp = 0.0
         self._clock = time.time()
         self._priv: OrderedDict[float, SimPrivileged] = OrderedDict()
@@ -200,7 +200,10 @@ class LoopbackRosbridge:
             (p.topics.depth, codecs.encode_depth(depth, stamp, cam, encoding=self.depth_encoding))
         )
         msgs.append((p.topics.color, codecs.encode_color(rgb, stamp, cam)))
-        self._frame = [(t, json.dumps({"op": "publish", "topic": t, "msg": m})) for t, m in msgs]
+        self._frame = [
+            (t, json.dumps({"op": "publish", "topic": t, "msg": m}), _cbor_publish(t, m))
+            for t, m in msgs
+        ]
         self._priv[stamp] = priv
         while len(self._priv) > 4096:
             self._priv.popitem(last=False)
@@ -209,8 +212,8 @@ class LoopbackRosbridge:
     def _publish_frame(self) -> None:
         if self._paused:
             return
-        for topic, text in self._frame:
-            self._send_topic(topic, text)
+        for topic, text, binary in self._frame:
+            self._send_topic(topic, text, binary)
 
     def _heartbeat(self) -> None:
         period = 1.0 / self.heartbeat_hz if self.heartbeat_hz > 0 else None
@@ -218,13 +221,13 @@ class LoopbackRosbridge:
             with self._lock:
                 self._publish_frame()
 
-    def _send_topic(self, topic: str, text: str) -> None:
+    def _send_topic(self, topic: str, text: str, binary: bytes | None = None) -> None:
         with self._lock:
-            targets = [ws for ws, _ in self._subs.get(topic, [])]
-        for ws in targets:
-            self._send(ws, text)
+            targets = list(self._subs.get(topic, []))
+        for ws, compression in targets:
+            self._send(ws, binary if compression == "cbor" and binary is not None else text)
 
-    def _send(self, ws: Any, text: str) -> None:
+    def _send(self, ws: Any, text: str | bytes) -> None:
         lock = self._conns.get(ws)
         if lock is None:
             return
@@ -261,12 +264,18 @@ class LoopbackRosbridge:
         op = msg.get("op")
         if op == "subscribe":
             topic = str(msg.get("topic"))
+            compression = str(msg.get("compression") or "none")
+            if compression not in ("none", "cbor"):
+                log.warning(
+                    "loopback rosbridge: compression %r not supported, sending JSON", compression
+                )
+                compression = "none"
             with self._lock:
-                self._subs.setdefault(topic, []).append((ws, str(msg.get("id", ""))))
-                frame = [text for t, text in self._frame if t == topic]
-            for text in frame:  # latest frame right away, as a latched topic would
+                self._subs.setdefault(topic, []).append((ws, compression))
+                frame = [(text, b) for t, text, b in self._frame if t == topic]
+            for text, binary in frame:  # latest frame right away, as a latched topic would
                 if not self._paused:
-                    self._send(ws, text)
+                    self._send(ws, binary if compression == "cbor" and binary else text)
         elif op == "unsubscribe":
             topic = str(msg.get("topic"))
             with self._lock:
@@ -408,4 +417,35 @@ class LoopbackRosbridge:
     def frames(self) -> Iterator[tuple[str, str]]:
         """The current frame's ``(topic, JSON message)`` pairs (for benchmarks)."""
         with self._lock:
-            yield from list(self._frame)
+            yield from [(t, text) for t, text, _ in self._frame]
+
+    def cbor_frames(self) -> Iterator[tuple[str, bytes]]:
+        """The current frame's ``(topic, CBOR message)`` pairs (for benchmarks)."""
+        with self._lock:
+            yield from [(t, b) for t, _, b in self._frame if b is not None]
+
+
+def _cbor_ready(value: Any, key: str = "") -> Any:
+    """A rosbridge JSON message in rosbridge's ``cbor`` form: ``uint8[]`` (base64 text here)
+    as bytes, float arrays as RFC 8746 float64 typed arrays."""
+    import cbor2
+    import numpy as np
+
+    if isinstance(value, dict):
+        return {k: _cbor_ready(v, k) for k, v in value.items()}
+    if key == "data" and isinstance(value, str):
+        return bytes(codecs.message_bytes(value))
+    if isinstance(value, list) and value and all(isinstance(v, float) for v in value):
+        return cbor2.CBORTag(86, np.asarray(value, dtype="<f8").tobytes())
+    if isinstance(value, list):
+        return [_cbor_ready(v) for v in value]
+    return value
+
+
+def _cbor_publish(topic: str, msg: dict[str, Any]) -> bytes | None:
+    """The CBOR ``publish`` frame of a message (``None`` without cbor2)."""
+    try:
+        import cbor2
+    except ImportError:
+        return None
+    return bytes(cbor2.dumps({"op": "publish", "topic": topic, "msg": _cbor_ready(msg)}))

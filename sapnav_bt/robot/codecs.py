@@ -147,7 +147,8 @@ def decode_color(msg: Any) -> UInt8Array:
         return np.repeat(img, 3, axis=2)
     if enc.startswith("bgr"):
         return np.ascontiguousarray(img[:, :, 2::-1])
-    return np.ascontiguousarray(img[:, :, :3])
+    out = np.ascontiguousarray(img[:, :, :3])
+    return out if out.flags.writeable else out.copy()  # a view of the message's bytes
 
 
 def _clip_range(depth: FloatArray, min_depth: float, max_depth: float) -> FloatArray:

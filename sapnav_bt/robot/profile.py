@@ -123,6 +123,16 @@ class Safety(_Section):
     max_pose_jump_m: float = Field(1.0, gt=0.0, description="sanitiser's pose jump warning")
 
 
+class Bridge(_Section):
+    """How to talk to rosbridge."""
+
+    transport: Literal["roslibpy", "cbor"] = Field(
+        "roslibpy",
+        description="roslibpy: JSON (base64 images); cbor: binary CBOR sensor messages "
+        "(rosbridge's compression 'cbor'; several times faster at 640×480)",
+    )
+
+
 class RobotProfile(_Section):
     """One robot: topics, frames, camera, motion and safety (see ``docs/robot.md``)."""
 
@@ -132,6 +142,7 @@ class RobotProfile(_Section):
     camera: Camera = Camera()
     motion: Motion = Motion()
     safety: Safety = Safety()
+    bridge: Bridge = Bridge()
 
     @property
     def goal_frame(self) -> str:

@@ -59,6 +59,7 @@ def make_profile(**motion: Any) -> RobotProfile:
     """A profile matching CFG's camera, fast motion, short timeouts (tests must not hang)."""
     safety = motion.pop("safety", {})
     topics = motion.pop("topics", {})
+    bridge = motion.pop("bridge", {})
     base = {
         "linear_speed": 2.5,
         "angular_speed": 10.0,
@@ -75,6 +76,7 @@ def make_profile(**motion: Any) -> RobotProfile:
             "motion": {**base, **motion},
             "safety": {"frame_timeout_s": 5.0, "reconnect_initial_s": 0.2, **safety},
             "topics": topics,
+            "bridge": bridge,
         }
     )
 
@@ -104,15 +106,16 @@ def bridge() -> Iterator[Callable[[RobotProfile], tuple[Any, Any]]]:
     pytest.importorskip("websockets")
     from sapnav_bt.eval.rosbridge_server import LoopbackRosbridge
     from sapnav_bt.robot.env import RobotEnv
-    from sapnav_bt.robot.link import RoslibpyLink
+    from sapnav_bt.robot.link import make_link
     from sapnav_bt.sim.env import SimEnv
 
     made: list[tuple[Any, Any]] = []
 
     def make(profile: RobotProfile, **server_kw: Any) -> tuple[Any, Any]:
         server = LoopbackRosbridge(SimEnv(CFG), easy_episode(), profile, **server_kw).start()
-        link = RoslibpyLink(
+        link = make_link(
             server.url,
+            profile.bridge.transport,
             connect_timeout=5.0,
             reconnect_initial=profile.safety.reconnect_initial_s,
             reconnect_max=1.0,

@@ -29,8 +29,10 @@ def _sim_result(server: Any) -> Any:
         {"mode": "discrete", "discrete_control": "odometry"},
         {"mode": "discrete", "discrete_control": "timed", "topics": {"odometry": None}},
         {"mode": "waypoint"},
+        {"mode": "discrete", "bridge": {"transport": "cbor"}},
+        {"mode": "waypoint", "bridge": {"transport": "cbor"}, "topics": {"odometry": None}},
     ],
-    ids=["discrete-odometry", "discrete-timed-tf", "waypoint"],
+    ids=["discrete-odometry", "discrete-timed-tf", "waypoint", "cbor-discrete", "cbor-waypoint-tf"],
 )
 def test_episode_through_the_bridge_matches_the_direct_run(
     bridge: Any, profile_for: Any, direct: Any, run_through: Any, motion: dict[str, Any]
@@ -115,10 +117,15 @@ def test_sensors_that_never_come_back_end_the_step_with_a_clear_error(
     assert server.twists[-1][1:] == (0.0, 0.0)
 
 
+@pytest.mark.parametrize("transport", ["roslibpy", "cbor"])
 def test_a_dropped_connection_reconnects_and_the_episode_goes_on(
-    bridge: Any, profile_for: Any, episode: Any, caplog: pytest.LogCaptureFixture
+    bridge: Any,
+    profile_for: Any,
+    episode: Any,
+    caplog: pytest.LogCaptureFixture,
+    transport: str,
 ) -> None:
-    server, env = bridge(profile_for())
+    server, env = bridge(profile_for(bridge={"transport": transport}))
     first = _start(env, episode)
     with caplog.at_level(logging.INFO, logger="sapnav_bt.robot"):
         assert server.drop_connections() == 1

@@ -17,7 +17,7 @@ def test_the_shipped_example_loads_and_documents_every_field() -> None:
     assert profile.name == "rgbd-base" and profile.motion.mode == "discrete"
     assert profile.safety.stale_after_s == 0.5  # the default
     text = path.read_text(encoding="utf-8")
-    for section in ("topics", "frames", "camera", "motion", "safety"):
+    for section in ("topics", "frames", "camera", "motion", "safety", "bridge"):
         model = getattr(profile, section)
         for name in type(model).model_fields:
             assert f"  {name}:" in text, f"{section}.{name} is not in the example profile"

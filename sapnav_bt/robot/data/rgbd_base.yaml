@@ -45,3 +45,5 @@ safety:
   sync_slop_s: 0.05                       # colour/depth stamps may differ by this much
   odom_slop_s: 0.1                        # odometry stamp within this of the image's
   max_pose_jump_m: 1.0
+bridge:
+  transport: roslibpy                     # roslibpy (JSON) or cbor (binary images, faster)
