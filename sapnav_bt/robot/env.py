@@ -291,8 +291,10 @@ class RobotEnv:
         linear = max(-m.max_linear_speed, min(m.max_linear_speed, linear))
         angular = max(-m.max_angular_speed, min(m.max_angular_speed, angular))
         with self._cmd_lock:
-            if (linear or angular) and self._abort.is_set():
-                return  # the watchdog stopped this move: never undo it
+            if (linear or angular) and (self._abort.is_set() or not self._link.connected):
+                # the watchdog stopped this move: never undo it; and never queue a motion
+                # command on a dead link (a client library would replay it on reconnection)
+                return
             try:
                 self._link.publish(
                     self.profile.topics.cmd_vel, TWIST, codecs.encode_twist(linear, angular)
@@ -429,6 +431,11 @@ class RobotEnv:
         return self._stop_called
 
     @property
+    def connected(self) -> bool:
+        """Whether the rosbridge connection is up now."""
+        return self._link.connected
+
+    @property
     def halted(self) -> str | None:
         """Why the robot was halted in this episode (``None``: it was not)."""
         return self._halted
@@ -518,6 +525,9 @@ class RobotEnv:
             log.debug("NavigateToPose feedback: %s", values.get("distance_remaining"))
 
         goal = codecs.encode_navigate_goal(goal_pose, self._last_stamp, self.profile.goal_frame)
+        if not self._link.connected:  # never queue a goal for a reconnection to replay
+            self._emergency_stop("the rosbridge connection is down")
+            return
         self._goal = self._link.send_goal(
             self.profile.topics.navigate_action, NAVIGATE, goal, on_result, on_feedback
         )

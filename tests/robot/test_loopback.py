@@ -129,15 +129,19 @@ def test_a_dropped_connection_reconnects_and_the_episode_goes_on(
     first = _start(env, episode)
     with caplog.at_level(logging.INFO, logger="sapnav_bt.robot"):
         assert server.drop_connections() == 1
+        deadline = time.monotonic() + 5
+        while "lost: reconnecting" not in caplog.text and time.monotonic() < deadline:
+            time.sleep(0.01)  # the client noticed the drop
         deadline = time.monotonic() + 10
-        while server.connections == 0 and time.monotonic() < deadline:
+        while not (server.connections == 1 and env.connected) and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert server.connections == 1, "the bridge did not reconnect"
+        assert server.connections == 1 and env.connected, "the bridge did not reconnect"
         obs = env.step(Action.TURN_LEFT)
     assert obs.step == 1
     assert obs.pose.yaw == pytest.approx(first.pose.yaw + math.radians(30))
     assert server.actions == [Action.TURN_LEFT]
     assert "connection to" in caplog.text and "lost: reconnecting" in caplog.text
+    assert "is up" in caplog.text
 
 
 @pytest.mark.parametrize(
@@ -225,3 +229,40 @@ def test_an_interrupt_inside_a_move_leaves_the_robot_stopped(
     assert server.twists[-1][1:] == (0.0, 0.0)
     env.close()
     assert server.twists[-1][1:] == (0.0, 0.0)
+
+
+def test_no_motion_command_is_sent_or_queued_while_the_link_is_down(profile_for: Any) -> None:
+    from sapnav_bt.robot.env import RobotEnv
+
+    class DeadLink:
+        """A link that is down: records what the bridge tried to publish."""
+
+        def __init__(self) -> None:
+            self.published: list[tuple[str, dict[str, Any]]] = []
+            self.goals: list[dict[str, Any]] = []
+
+        connected = False
+
+        def subscribe(self, *_a: Any) -> None:
+            pass
+
+        def publish(self, topic: str, _t: str, msg: dict[str, Any]) -> None:
+            self.published.append((topic, msg))
+
+        def send_goal(self, _a: str, _t: str, goal: dict[str, Any], *_cb: Any) -> str:
+            self.goals.append(goal)
+            return "g"
+
+        def cancel_goal(self, *_a: Any) -> None:
+            pass
+
+        def close(self) -> None:
+            pass
+
+    link = DeadLink()
+    env = RobotEnv(profile_for(), link)
+    env._twist(1.0, 0.0)
+    env._twist(0.0, 0.0)
+    assert [m["linear"]["x"] for t, m in link.published if t == "/cmd_vel"] == [0.0]
+    env.close()
+    assert all(m["linear"]["x"] == 0 for t, m in link.published if t == "/cmd_vel")
