@@ -238,3 +238,55 @@ print("ok")
 """
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr
+
+
+def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(
+    tmp_path: Path, vlm: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("roslibpy")
+    pytest.importorskip("websockets")
+    import _thread
+    import time
+
+    from sapnav_bt.core.config import SapNavConfig
+    from sapnav_bt.eval.rosbridge_server import LoopbackRosbridge
+    from sapnav_bt.robot.profile import RobotProfile
+    from sapnav_bt.sim.env import SimEnv
+    from sapnav_bt.sim.episodes import generate_episodes
+    from sapnav_bt.sim.generator import generate_house
+
+    cfg_file, _ = _files(tmp_path)
+    prof = tmp_path / "slow.yaml"  # timed 1 s moves: the interrupt lands inside one
+    prof.write_text(
+        "motion: {discrete_control: timed, linear_speed: 0.25, angular_speed: 0.5}\n"
+        "safety: {frame_timeout_s: 5, reconnect_initial_s: 0.2}\n",
+        encoding="utf-8",
+    )
+    cfg = SapNavConfig.from_yaml(cfg_file)
+    ep = generate_episodes(generate_house(1), 1, seed=0, config=cfg)[0]
+    server = LoopbackRosbridge(SimEnv(cfg), ep, RobotProfile.from_yaml(prof)).start()
+    try:
+        moving = threading.Event()
+
+        def interrupt_when_moving() -> None:
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline:
+                if any(v or w for _, v, w in server.twists):
+                    moving.set()
+                    time.sleep(0.3)
+                    _thread.interrupt_main()  # what Ctrl-C does
+                    return
+                time.sleep(0.02)
+
+        threading.Thread(target=interrupt_when_moving, daemon=True).start()
+        args = ["robot", "--rosbridge", server.url, "--instruction", "find the tv"]
+        rc = main([*args, "--robot-profile", str(prof), "--config", cfg_file, *vlm])
+        assert moving.is_set()
+        assert rc == 130
+        assert "interrupted" in capsys.readouterr().err
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline and server.twists[-1][1:] != (0.0, 0.0):
+            time.sleep(0.02)
+        assert server.twists[-1][1:] == (0.0, 0.0)  # stopped, and nothing moved it after
+    finally:
+        server.stop()
