@@ -105,13 +105,13 @@ def overhead(
         for topic, text in wire_json:  # a new stamp per tick, outside the timed region
             msg = json.loads(text)
             msg["msg"]["header"]["stamp"] = stamp
-            if transport == "cbor":
-                payloads.append((topic, _cbor_publish(topic, msg["msg"])))
+            if transport == "cbor" and topic in (profile.topics.color, profile.topics.depth):
+                payloads.append((topic, _cbor_publish(topic, msg["msg"])))  # images only
             else:
                 payloads.append((topic, json.dumps(msg)))
         t0 = time.perf_counter()
         for topic, payload in payloads:
-            if transport == "cbor":
+            if isinstance(payload, bytes):
                 msg = cbor2.loads(payload, tag_hook=cbor_tag_hook)
             else:
                 msg = json.loads(payload)

@@ -162,6 +162,11 @@ class LoopbackRosbridge:
         """Publish an arbitrary (e.g. malformed) message to the topic's subscribers."""
         self._send_topic(topic, json.dumps({"op": "publish", "topic": topic, "msg": msg}))
 
+    def subscriptions(self) -> dict[str, list[str]]:
+        """Per topic, the compression of each current subscription (``none`` / ``cbor``)."""
+        with self._lock:
+            return {t: [c for _, c in subs] for t, subs in self._subs.items() if subs}
+
     @property
     def connections(self) -> int:
         """Open client connections."""
@@ -370,6 +375,15 @@ class LoopbackRosbridge:
                 ws, json.dumps({"op": op, "id": gid, "action": name, "values": values, **extra})
             )
 
+        if name != self.profile.topics.navigate_action:
+            log.warning("loopback rosbridge: no action server %r", name)
+            reply(
+                "action_result",
+                {"error_code": 1, "error_msg": "no such action"},
+                status=6,
+                result=False,
+            )
+            return
         try:
             goal = codecs.decode_navigate_goal(msg.get("args") or {})
         except MessageError as exc:

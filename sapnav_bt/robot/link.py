@@ -219,6 +219,15 @@ CBOR_TYPED_ARRAYS = {
 (``uint8[]`` travels as a plain byte string)."""
 
 
+CBOR_MESSAGE_TYPES = frozenset(
+    {"sensor_msgs/msg/Image", "sensor_msgs/msg/CompressedImage", "sensor_msgs/Image"}
+)
+"""Message types subscribed with ``compression: "cbor"``: the images, where the bytes are.
+The small messages (odometry, TF, camera info) stay JSON: they carry fixed-size float arrays
+(``double[36]`` covariances, ``double[9]`` intrinsics) that some rosbridge releases fail to
+CBOR-encode, silently dropping the message (rosbridge_suite PR #1161)."""
+
+
 def cbor_tag_hook(*args: Any) -> Any:
     """cbor2 tag hook: typed arrays as lists of numbers (rosbridge's ``cbor`` encoding).
 
@@ -236,8 +245,9 @@ def cbor_tag_hook(*args: Any) -> Any:
 
 class WebsocketLink:
     """A :class:`RosLink` that speaks rosbridge v2 itself over ``websockets``, subscribing to
-    sensor topics with ``compression: "cbor"`` (binary frames, no base64: what the 5 ms
-    per-tick budget needs at 640×480; ``docs/benchmarks.md``).
+    image topics with ``compression: "cbor"`` (binary frames, no base64: what the 5 ms
+    per-tick budget needs at 640×480; ``docs/benchmarks.md``; see
+    :data:`CBOR_MESSAGE_TYPES` for why only images).
 
     Everything else is JSON as in roslibpy. A dropped connection is retried with
     exponential backoff (``reconnect_initial`` doubling up to ``reconnect_max``);
@@ -318,12 +328,13 @@ class WebsocketLink:
         return True
 
     def _subscribe_msg(self, topic: str, msg_type: str) -> dict[str, Any]:
+        binary = self.compression == "cbor" and msg_type in CBOR_MESSAGE_TYPES
         return {
             "op": "subscribe",
             "id": self._next_id(f"subscribe:{topic}"),
             "topic": topic,
             "type": msg_type,
-            "compression": self.compression,
+            "compression": "cbor" if binary else "none",
             "queue_length": 1,
         }
 

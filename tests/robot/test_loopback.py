@@ -59,6 +59,12 @@ def test_episode_through_the_bridge_matches_the_direct_run(
         assert any(v > 0 for _, v, _ in server.twists)
         assert max(abs(v) for _, v, _ in server.twists) <= 2.5  # the profile's speed
     assert server.twists[-1][1:] == (0.0, 0.0)  # left stopped
+    subs = server.subscriptions()
+    t = env.profile.topics
+    images = "cbor" if env.profile.bridge.transport == "cbor" else "none"
+    assert subs[t.color] == [images] and subs[t.depth] == [images]
+    assert subs[t.camera_info] == ["none"]  # small messages stay JSON
+    assert subs[t.odometry or t.tf] == ["none"]
 
 
 def _goal_outcomes(server: Any) -> list[tuple[Any, bool]]:
