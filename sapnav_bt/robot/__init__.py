@@ -2,10 +2,11 @@
 
 Agent-side (it never imports the simulator): :mod:`.profile` (the robot profile YAML),
 :mod:`.codecs` (ROS messages ↔ numpy, pure), :mod:`.sync` (timestamp synchronisation),
-:mod:`.link` (the rosbridge connection, ``roslibpy``), :mod:`.env` (``RobotEnv``: actions,
-watchdog, e-stop), :mod:`.bag` (reading and writing ROS 2 bags with ``rosbags``, and open-loop
-replay). ``roslibpy`` and ``rosbags`` are the ``ros`` extra; every module imports without
-them and says how to install them when they are needed. See ``docs/robot.md``.
+:mod:`.link` (the rosbridge connection: ``roslibpy``, or the built-in CBOR client),
+:mod:`.env` (``RobotEnv``: actions, watchdog, e-stop), :mod:`.bag` (reading and writing ROS 2
+bags with ``rosbags``, and open-loop replay). ``roslibpy``, ``rosbags`` and ``websockets`` are
+the ``ros`` extra; every module imports without them and says how to install them when they
+are needed. See ``docs/robot.md``.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from .env import RobotEnv
-    from .link import RoslibpyLink, RosLink
+    from .link import RoslibpyLink, RosLink, WebsocketLink, make_link
     from .profile import RobotProfile, example_profile_path, load_profile
     from .sync import Frame, FrameSynchronizer
 
@@ -26,6 +27,8 @@ _LAZY = {
     "RobotProfile": ".profile",
     "RosLink": ".link",
     "RoslibpyLink": ".link",
+    "WebsocketLink": ".link",
+    "make_link": ".link",
     "example_profile_path": ".profile",
     "load_profile": ".profile",
 }
@@ -37,8 +40,10 @@ __all__ = [
     "RobotProfile",
     "RosLink",
     "RoslibpyLink",
+    "WebsocketLink",
     "example_profile_path",
     "load_profile",
+    "make_link",
 ]
 
 
