@@ -18,7 +18,16 @@ from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    SerializerFunctionWrapHandler,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
 
 from .errors import ObservationError
 
@@ -123,15 +132,61 @@ class Granularity(StrEnum):
     INSTANCE = "instance"
 
 
-AttributeKind = Literal["colour", "material", "size", "shape", "relation"]
+AttributeKind = Literal[
+    "colour", "material", "size", "shape", "pattern", "state", "position", "style", "relation"
+]
+"""What an attribute describes. The embedded simulator models ``colour``, ``material``,
+``size``, ``shape`` and ``relation`` (always "near"); the rest come from instructions
+(``pattern`` "striped", ``state`` "open", ``position`` "left", ``style`` "antique")."""
+
+RELATION_KINDS: tuple[str, ...] = (
+    "near",
+    "beside",
+    "on",
+    "under",
+    "above",
+    "below",
+    "in_front_of",
+    "behind",
+    "between",
+    "left_of",
+    "right_of",
+    "at_foot_of",
+    "at_head_of",
+    "with",
+    "against",
+    "facing",
+    "across_from",
+    "inside",
+    "in_corner_of",
+    "around",
+)
+"""The canonical spatial relations a goal can state (``Relation.relation``)."""
+
+_RELATION_WORDS: dict[str, str] = {
+    "in_front_of": "in front of",
+    "left_of": "to the left of",
+    "right_of": "to the right of",
+    "at_foot_of": "at the foot of",
+    "at_head_of": "at the head of",
+    "across_from": "across from",
+    "in_corner_of": "in the corner of",
+}
+
+
+def relation_words(relation: str) -> str:
+    """A canonical relation as English words (``"at_foot_of"`` → ``"at the foot of"``)."""
+    return _RELATION_WORDS.get(relation, relation.replace("_", " "))
 
 
 class AttributeSpec(_Frozen):
     """One discriminative attribute of an instance-level goal.
 
-    ``kind`` is ``colour``, ``material``, ``size``, ``shape`` or ``relation``; for a relation,
-    ``value`` is the reference object's category and ``relation`` says how ("near").
-    ``text`` is the phrase as it reads in the instruction.
+    ``kind`` is one of :data:`AttributeKind`; for a relation, ``value`` is the reference
+    object's category and ``relation`` says how ("near"). ``text`` is the phrase as it reads
+    in the instruction when that differs from ``value`` ("white-sheeted" for colour white).
+    The structured form of relations (anchor attributes, two anchors) is :class:`Relation`;
+    a relation attribute is its flat mirror, kept for the verifiers that read attributes.
     """
 
     kind: AttributeKind
@@ -144,18 +199,78 @@ class AttributeSpec(_Frozen):
         if self.text:
             return self.text
         if self.kind == "relation":
-            return f"{self.relation or 'near'} the {self.value}"
+            return f"{relation_words(self.relation or 'near')} the {self.value}"
         return self.value
 
 
+class Anchor(_Frozen):
+    """The object a relation refers to: its category (canonical, or the phrase itself when it
+    is outside the vocabulary), its own attributes and the vocabulary entries it maps to."""
+
+    category: str = Field(min_length=1)
+    attributes: tuple[AttributeSpec, ...] = ()
+    vocabulary_matches: tuple[str, ...] = ()
+    text: str = ""
+
+    def phrase(self) -> str:
+        """The anchor as an English noun phrase ("the white dresser")."""
+        words = [a.phrase() for a in self.attributes if a.kind != "relation"]
+        return "the " + " ".join([*words, self.category])
+
+
+class Relation(_Frozen):
+    """A spatial relation of the target to one anchor (two for ``between``).
+
+    ``relation`` is one of :data:`RELATION_KINDS`; ``text`` is the relation as written
+    ("at the foot of the bed")."""
+
+    relation: str
+    anchors: tuple[Anchor, ...] = Field(min_length=1, max_length=2)
+    text: str = ""
+
+    @field_validator("relation")
+    @classmethod
+    def _known(cls, v: str) -> str:
+        if v not in RELATION_KINDS:
+            raise ValueError(f"unknown relation {v!r}; use one of {', '.join(RELATION_KINDS)}")
+        return v
+
+    @model_validator(mode="after")
+    def _arity(self) -> Relation:
+        if (self.relation == "between") != (len(self.anchors) == 2):
+            raise ValueError("'between' takes exactly two anchors, every other relation one")
+        return self
+
+    def phrase(self) -> str:
+        """The relation as an English phrase ("at the foot of the bed")."""
+        if self.relation == "between":
+            return f"between {self.anchors[0].phrase()} and {self.anchors[1].phrase()}"
+        return f"{relation_words(self.relation)} {self.anchors[0].phrase()}"
+
+
+_OPTIONAL_GOAL_FIELDS = ("relations", "vocabulary_matches", "other_room_types")
+
+
 class Goal(_Frozen):
-    """A parsed navigation goal: what must hold for a target to satisfy the instruction."""
+    """A parsed navigation goal: what must hold for a target to satisfy the instruction.
+
+    ``category`` is the target's canonical vocabulary name, or, for a target outside the
+    vocabulary, the target phrase itself ("bath vanity": a detector text prompt);
+    ``vocabulary_matches`` then lists vocabulary entries it maps to ("kitchen cabinet" →
+    ``("cabinet",)``), empty when none does. ``relations`` are the target's structured
+    relations to anchors; ``other_room_types`` the further room types of a LangMap
+    "Tie: A & B" area spanning two rooms (``room_type`` is A). The three optional fields are
+    left out of dumps while empty, so goals without them serialise as before they existed.
+    """
 
     granularity: Granularity
     category: str = Field(min_length=1)
     room_type: str | None = None
     region_description: str | None = None
     attributes: tuple[AttributeSpec, ...] = ()
+    relations: tuple[Relation, ...] = ()
+    vocabulary_matches: tuple[str, ...] = ()
+    other_room_types: tuple[str, ...] = ()
 
     @model_validator(mode="after")
     def _check_level(self) -> Goal:
@@ -164,7 +279,22 @@ class Goal(_Frozen):
             raise ValueError(f"a {g.value}-level goal needs room_type")
         if g == Granularity.REGION and not self.region_description:
             raise ValueError("a region-level goal needs region_description")
+        if self.other_room_types and not self.room_type:
+            raise ValueError("other_room_types needs room_type")
         return self
+
+    @model_serializer(mode="wrap")
+    def _drop_empty(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        data: dict[str, Any] = handler(self)
+        for name in _OPTIONAL_GOAL_FIELDS:
+            if name in data and not data[name]:
+                del data[name]
+        return data
+
+    @property
+    def room_types(self) -> tuple[str, ...]:
+        """Every room type the target's area counts as (``room_type`` first; empty if none)."""
+        return (self.room_type, *self.other_room_types) if self.room_type else ()
 
 
 class HouseRef(_Frozen):

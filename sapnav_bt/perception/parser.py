@@ -3,271 +3,587 @@
 It reads LangMap's four templates —
 
 * scene: "Find the {category}"
-* room: "Find the {category} in the {room}"
+* room: "Find the {category} in the {room}" (``room`` may be "Tie: A & B", an area spanning
+  two rooms)
 * region: "Find the {category} in the {room} that has {description}"
-* instance: "Find the {description}" (attributes and/or "near the {category}")
+* instance: "Find the {description}" (attributes, relations to anchor objects)
 
-— and free forms built from the same parts with the package vocabulary and its synonyms
-("bring me the red bottle in my bedroom", "go to the couch" → sofa). Text it cannot parse
-raises ``InputError`` naming the nearest vocabulary entries.
+— and free forms built from the same parts ("bring me the red bottle in my bedroom", "can you
+go to the couch?"). The target is whatever noun phrase the instruction names, open vocabulary:
+a phrase the package vocabulary knows (with its synonyms and plurals) becomes its canonical
+category, any other phrase is kept as written ("bath vanity", with
+``Goal.vocabulary_matches`` naming the vocabulary entries it maps to, if any). English is read
+with the lexicon in :mod:`.lexicon` (colours, materials, sizes, shapes, patterns, states,
+positions; relation phrases; LangMap room names) and plurals with ``inflect``.
+
+Relations become :class:`~sapnav_bt.core.types.Relation` objects (anchor with its own
+attributes) and, for the verifiers that read attributes, flat ``relation`` attributes; the
+phrases the first parser knew as "near" (near, next to, beside, by, close to) keep that
+flat form, so every instruction the episode generator writes parses to the goal it did
+(tested against a copy of that parser).
+
+Text that names no object, a relation without its anchor or an unknown room raises
+``InputError`` saying which part failed and naming the nearest vocabulary entries.
 """
 
 from __future__ import annotations
 
 import difflib
+import logging
 import re
-from functools import cached_property
+from dataclasses import dataclass
+from functools import cache, cached_property
+
+import inflect
 
 from ..core.errors import InputError, UnknownCategoryError
-from ..core.types import AttributeSpec, Goal, Granularity
+from ..core.types import Anchor, AttributeSpec, Goal, Granularity, Relation
 from ..core.vocabulary import Vocabulary, load_vocabulary
+from . import lexicon as lx
 
-_LEADS = (
-    "please",
-    "can you",
-    "could you",
-    "would you",
-    "i want you to",
-    "i need you to",
-    "find me",
-    "find",
-    "go find",
-    "go to",
-    "go and find",
-    "bring me to",
-    "bring me",
-    "take me to",
-    "navigate to",
-    "walk to",
-    "move to",
-    "head to",
-    "locate",
-    "look for",
-    "search for",
-    "where is",
-    "where's",
-    "show me",
-    "get to",
-    "get me",
+log = logging.getLogger(__name__)
+
+_INFLECT = inflect.engine()
+
+_PLURAL_ONLY = frozenset(
+    {"clothes", "scissors", "pants", "shorts", "jeans", "trousers", "pliers", "tongs",
+     "headphones", "earphones", "binoculars", "stairs", "pajamas", "pyjamas", "goggles",
+     "glasses", "drawers", "blinds", "curtains", "tissues", "papers", "dishes", "books",
+     "shoes", "flowers", "lights", "weights", "news"}
+)  # fmt: skip
+"""Plural heads kept as written when they are the whole category word ("clothes"); the
+vocabulary lookup still tries their singular."""
+
+_ROOM_PREPS = frozenset({"in", "inside", "within"})
+_REGION_SEPS = ("that has", "that have", "which has", "which have", "with", "where there is")
+_TIE_RE = re.compile(
+    r"\btie\s*:\s*([a-z][a-z' -]*?)\s*(?:&|\+|/|\band\b)\s*([a-z][a-z' -]*?)"
+    r"(?=\s+(?:that|which)\s+ha(?:s|ve)\b|\s+with\b|\s*[().,;:\[\]!?]|\s*$)",
+    re.IGNORECASE,
 )
-_ARTICLES = {"the", "a", "an", "my", "our", "your", "that", "this", "some", "any"}
-_ROOM_PREPS = (
-    " in the ",
-    " in my ",
-    " in our ",
-    " in a ",
-    " in an ",
-    " inside the ",
-    " in ",
-    " inside ",
+_PAREN_RE = re.compile(r"\s*[(\[][^()\[\]]*[)\]]")
+_NOTE_RE = re.compile(
+    r"\s*(?:[.;,]\s*|\s)(?:note|notes|nb|n\.b\.|annotator(?:'s)? note|comment)\s*[:\-].*$",
+    re.IGNORECASE,
 )
-_REGION_SPLIT = (" that has ", " that have ", " which has ", " which have ", " with ")
-_RELATIONS = {
-    "near": "near",
-    "next to": "near",
-    "beside": "near",
-    "by": "near",
-    "close to": "near",
-    "near to": "near",
-}
-_ADJECTIVES = {
-    "wooden": ("material", "wood"),
-    "metallic": ("material", "metal"),
-    "metal": ("material", "metal"),
-    "plastic": ("material", "plastic"),
-    "glass": ("material", "glass"),
-    "fabric": ("material", "fabric"),
-    "leather": ("material", "leather"),
-    "ceramic": ("material", "ceramic"),
-    "stone": ("material", "stone"),
-    "wicker": ("material", "wicker"),
-    "wood": ("material", "wood"),
-    "big": ("size", "large"),
-    "large": ("size", "large"),
-    "huge": ("size", "large"),
-    "small": ("size", "small"),
-    "little": ("size", "small"),
-    "tiny": ("size", "small"),
-    "medium": ("size", "medium"),
-    "mid sized": ("size", "medium"),
-    "gray": ("colour", "grey"),
-}
 
 
 def _clean(text: str) -> str:
-    t = text.lower().replace("-", " ").replace("_", " ")
+    """Lower case, hyphens and underscores as spaces, other punctuation dropped (the first
+    parser's normalisation: region descriptions keep exactly this form)."""
+    t = text.lower().replace("-", " ").replace("_", " ").replace("&", " and ")
     t = re.sub(r"[^a-z0-9' ]+", " ", t)
+    t = re.sub(r"(?<![a-z])'|'(?![a-z])", " ", t)
     return " ".join(t.split())
 
 
+@cache
+def singular(word: str) -> str:
+    """The singular of a noun by ``inflect`` (the word itself when it is not a plural)."""
+    if len(word) < 3 or word.endswith(("ss", "us", "is")):
+        return word
+    out = _INFLECT.singular_noun(word)  # type: ignore[arg-type]
+    return out if isinstance(out, str) and out else word
+
+
+@cache
+def plural(phrase: str) -> str:
+    """The plural of a noun phrase by ``inflect`` ("chest of drawers" → "chests of drawers")."""
+    return str(_INFLECT.plural_noun(phrase))  # type: ignore[arg-type]
+
+
+def _one_edit(a: str, b: str) -> bool:
+    """Whether ``a`` and ``b`` differ by one insertion, deletion, substitution or swap."""
+    if a == b or abs(len(a) - len(b)) > 1:
+        return False
+    if len(a) == len(b):
+        diff = [i for i in range(len(a)) if a[i] != b[i]]
+        return len(diff) == 1 or (
+            len(diff) == 2 and diff[1] == diff[0] + 1 and a[diff[0]] == b[diff[1]]
+            and a[diff[1]] == b[diff[0]]
+        )
+    short, long_ = (a, b) if len(a) < len(b) else (b, a)
+    return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
+
+
+@dataclass(frozen=True)
+class _Phrase:
+    """A parsed noun phrase."""
+
+    category: str
+    attributes: tuple[AttributeSpec, ...]
+    vocabulary_matches: tuple[str, ...]
+    text: str
+    in_vocabulary: bool
+
+
 class RuleBasedParser:
-    """Parse instructions into :class:`~sapnav_bt.core.types.Goal` with the vocabulary."""
+    """Parse instructions into :class:`~sapnav_bt.core.types.Goal` (open vocabulary)."""
 
     def __init__(self, vocabulary: Vocabulary | None = None) -> None:
         self.vocabulary = vocabulary or load_vocabulary()
 
+    # -- tables (built once per parser) -------------------------------------------------
     @cached_property
     def _category_phrases(self) -> dict[str, str]:
+        """Every vocabulary name and synonym, singular and plural (by inflect) → canonical."""
         out: dict[str, str] = {}
         v = self.vocabulary
         for canon in v.categories:
             for name in (canon, *v.category_synonyms[canon]):
                 out.setdefault(name, canon)
-                out.setdefault(name + "s", canon)
-                out.setdefault(name + "es", canon)
-                if name.endswith("y"):
-                    out.setdefault(name[:-1] + "ies", canon)
+                out.setdefault(name.replace(" ", ""), canon)
+        for name, canon in list(out.items()):
+            out.setdefault(plural(name), canon)
         return out
 
     @cached_property
-    def _adjectives(self) -> dict[str, tuple[str, str]]:
+    def _suggestion_words(self) -> list[str]:
         v = self.vocabulary
-        out: dict[str, tuple[str, str]] = dict(_ADJECTIVES)
-        for c in v.colours:
-            out[c] = ("colour", c)
-        for m in v.materials:
-            out.setdefault(m, ("material", m))
-        for s in v.sizes:
-            out.setdefault(s, ("size", s))
-        for s in v.shapes:
-            out.setdefault(s, ("shape", s))
+        return [*v.categories, *(s for c in v.categories for s in v.category_synonyms[c])]
+
+    @cached_property
+    def _typo_targets(self) -> dict[str, str]:
+        """Single vocabulary words a head one typo away is corrected to."""
+        return {
+            p: c
+            for p, c in self._category_phrases.items()
+            if " " not in p and len(p) >= 4 and singular(p) == p
+        }
+
+    @cached_property
+    def _colours(self) -> dict[str, str]:
+        out = lx.colour_names()
+        for c in self.vocabulary.colours:
+            out[c] = c
         return out
 
-    # -- pieces ------------------------------------------------------------------------
-    def _strip_lead(self, t: str) -> str:
-        changed = True
-        while changed:
-            changed = False
-            for lead in sorted(_LEADS, key=len, reverse=True):
-                if t == lead or t.startswith(lead + " "):
-                    t = t[len(lead) :].strip()
-                    changed = True
-        return t
+    @cached_property
+    def _attribute_words(self) -> dict[str, tuple[str, str]]:
+        """Written attribute word or phrase (not colours) → (kind, value); vocabulary values
+        as the vocabulary writes them."""
+        v = self.vocabulary
+        out: dict[str, tuple[str, str]] = {}
+        for kind, table in lx.ATTRIBUTE_TABLES:
+            for word, value in table.items():
+                out.setdefault(word, (kind, value))
+        for w in lx.STYLES:
+            out.setdefault(w, ("style", w))
+        for m in v.materials:
+            out[m] = ("material", m)
+        for s in v.sizes:
+            out[s] = ("size", s)
+        for s in v.shapes:
+            out[s] = ("shape", s)
+        return out
 
-    def _strip_articles(self, words: list[str]) -> list[str]:
-        while words and words[0] in _ARTICLES:
+    @cached_property
+    def _room_names(self) -> dict[str, str]:
+        v = self.vocabulary
+        out: dict[str, str] = {}
+        for canon in v.room_types:
+            for name in (canon, *v.room_synonyms[canon]):
+                out.setdefault(name, canon)
+                out.setdefault(name.replace(" ", ""), canon)
+        for alias, canon in lx.ROOM_ALIASES.items():
+            if canon in v.room_types:
+                out.setdefault(alias, canon)
+        for name, canon in list(out.items()):
+            out.setdefault(plural(name), canon)
+        return out
+
+    @cached_property
+    def _relations(self) -> list[tuple[list[str], str, str]]:
+        """(words, canonical relation, written phrase), longest first."""
+        rels = [(p.split(), r, p) for p, r in lx.RELATION_PHRASES.items()]
+        return sorted(rels, key=lambda x: -len(x[0]))
+
+    @cached_property
+    def _leads(self) -> list[list[str]]:
+        return sorted((lead.split() for lead in lx.LEADS), key=len, reverse=True)
+
+    # -- suggestions --------------------------------------------------------------------
+    def nearest_categories(self, words: list[str], n: int = 5) -> str:
+        """Vocabulary entries (names and synonyms, never made-up plurals) closest to ``words``."""
+        choices = self._suggestion_words
+        near: list[str] = []
+        for w in [" ".join(words), *words]:
+            if not w:
+                continue
+            for m in difflib.get_close_matches(singular(w), choices, n=3, cutoff=0.6):
+                if m not in near:
+                    near.append(m)
+        if not near:
+            near = list(self.vocabulary.categories[:n])
+        return ", ".join(near[:n])
+
+    def nearest_rooms(self, phrase: str) -> str:
+        """Room types (and their names) closest to ``phrase``."""
+        rooms = list(self.vocabulary.room_types)
+        near = difflib.get_close_matches(phrase, [*rooms, *self._room_names], n=3, cutoff=0.5)
+        out = list(dict.fromkeys(self._room_names.get(n, n) for n in near))
+        return ", ".join(out if out else rooms[:5])
+
+    # -- rooms --------------------------------------------------------------------------
+    def room_type(self, phrase: str) -> str | None:
+        """The vocabulary room type a room name means ("rec room" → playroom), else ``None``."""
+        words = [w for w in _clean(phrase).split() if w not in lx.DETERMINERS]
+        p = " ".join(words)
+        if p in self._room_names:
+            return self._room_names[p]
+        try:
+            return self.vocabulary.canonical_room_type(p)
+        except UnknownCategoryError:
+            pass
+        if len(p) >= 5:
+            near = difflib.get_close_matches(p, list(self._room_names), n=1, cutoff=0.84)
+            if near:
+                return self._room_names[near[0]]
+        return None
+
+    def _room_at(self, words: list[str]) -> tuple[str, int] | None:
+        """A room phrase at the start of ``words`` (after up to two modifiers): (type, length)."""
+        for skip in (0, 1, 2):
+            rest = words[skip:]
+            if skip and not all(
+                w in self._attribute_words or w in ("master", "guest", "main", "kids", "spare")
+                for w in words[:skip]
+            ):
+                break
+            for n in (3, 2, 1):
+                if len(rest) >= n:
+                    room = self.room_type(" ".join(rest[:n]))
+                    if room is not None:
+                        return room, skip + n
+        return None
+
+    # -- noun phrases -------------------------------------------------------------------
+    def _strip_det(self, words: list[str]) -> list[str]:
+        while words and words[0] in lx.DETERMINERS:
             words = words[1:]
         return words
 
-    def _find_category(self, words: list[str]) -> tuple[str, int, int] | None:
-        """The last, longest category phrase in ``words``: (category, start, end)."""
-        phrases = self._category_phrases
-        for end in range(len(words), 0, -1):
-            for n in (3, 2, 1):
-                start = end - n
-                if start >= 0 and " ".join(words[start:end]) in phrases:
-                    return phrases[" ".join(words[start:end])], start, end
-        return None
-
-    def _nearest(self, words: list[str]) -> str:
-        choices = list(self._category_phrases)
-        near: list[str] = []
-        for w in [*words, " ".join(words)]:
-            for m in difflib.get_close_matches(w, choices, n=3, cutoff=0.6):
-                if m not in near:
-                    near.append(m)
-        return ", ".join(near[:5]) if near else "none close"
-
-    def _noun_phrase(self, text: str, original: str) -> tuple[str, list[AttributeSpec]]:
-        """Category and attributes of a noun phrase like "tall red wooden chair near the bed"."""
+    def _modifier_attributes(
+        self, words: list[str]
+    ) -> tuple[list[AttributeSpec], list[str]]:
+        """Attributes among the words before a head, and the words that are not attributes."""
         attrs: list[AttributeSpec] = []
-        relation_part = ""
-        for phrase in sorted(_RELATIONS, key=len, reverse=True):
-            m = re.search(rf"\b{phrase}\b", text)
-            if m:
-                relation_part = text[m.end() :].strip()
-                rel_kind = _RELATIONS[phrase]
-                text = text[: m.start()].strip()
-                ref_words = self._strip_articles(relation_part.split())
-                ref = self._find_category(ref_words)
-                if ref is None:
-                    raise InputError(
-                        f"cannot tell what {relation_part!r} is in {original!r}; nearest "
-                        f"categories: {self._nearest(ref_words)}",
-                        field="instruction",
-                    )
-                attrs.append(AttributeSpec(kind="relation", value=ref[0], relation=rel_kind))
-                break
-        words = self._strip_articles(text.split())
-        found = self._find_category(words)
-        if found is None:
-            raise InputError(
-                f"no object category found in {original!r}; nearest vocabulary entries: "
-                f"{self._nearest(words)}",
-                field="instruction",
-            )
-        category, start, _ = found
-        adjs = self._adjectives
+        rest: list[str] = []
+        table = self._attribute_words
         i = 0
-        pre = words[:start]
-        while i < len(pre):
-            two = " ".join(pre[i : i + 2])
-            if two in adjs:
-                kind, value = adjs[two]
-                i += 2
-            elif pre[i] in adjs:
-                kind, value = adjs[pre[i]]
-                i += 1
-            else:
+        while i < len(words):
+            spec: AttributeSpec | None = None
+            used = 0
+            two = " ".join(words[i : i + 2])
+            colour = lx.colour_compound(words[i:], self._colours)
+            if colour is not None and (
+                colour[1] > 1 or words[i] not in lx.AMBIGUOUS_COLOURS or i + 1 < len(words)
+            ):
+                spec, used = AttributeSpec(kind="colour", value=colour[0]), colour[1]
+                # a table entry spanning more words wins ("light weight")
+                if used == 1 and two in table and i + 1 < len(words):
+                    spec = None
+            if spec is None:
+                if i + 1 < len(words) and two in table:
+                    kind, value = table[two]
+                    spec, used = AttributeSpec(kind=kind, value=value), 2  # type: ignore[arg-type]
+                elif words[i] in table:
+                    kind, value = table[words[i]]
+                    spec, used = AttributeSpec(kind=kind, value=value), 1  # type: ignore[arg-type]
+            if spec is None:
+                rest.append(words[i])
                 i += 1
                 continue
-            spec = AttributeSpec(kind=kind, value=value)
+            nxt = i + used
+            # "gold-framed", "white-sheeted", "glass-topped": the attribute with its text
+            if (
+                nxt < len(words) - 0
+                and spec.kind in ("colour", "material")
+                and nxt < len(words)
+                and words[nxt].endswith("ed")
+                and words[nxt] not in self._colours
+                and (words[nxt] not in table or table[words[nxt]][0] == "state")
+            ):
+                text = " ".join(words[i:nxt]).replace(" ", "-") + "-" + words[nxt]
+                spec = AttributeSpec(kind=spec.kind, value=spec.value, text=text)
+                nxt += 1
             if spec not in attrs:
-                attrs.insert(len([a for a in attrs if a.kind != "relation"]), spec)
-        return category, attrs
+                attrs.append(spec)
+            i = nxt
+        return attrs, rest
 
-    def _room(self, text: str, original: str) -> str:
-        words = self._strip_articles(text.split())
-        phrase = " ".join(words)
-        try:
-            return self.vocabulary.canonical_room_type(phrase)
-        except UnknownCategoryError:
-            pass
-        for n in (3, 2, 1):
-            for i in range(len(words) - n + 1):
-                try:
-                    return self.vocabulary.canonical_room_type(" ".join(words[i : i + n]))
-                except UnknownCategoryError:
-                    continue
-        rooms = list(self.vocabulary.room_types)
-        near = difflib.get_close_matches(phrase, rooms, n=3, cutoff=0.4)
-        raise InputError(
-            f"unknown room {phrase!r} in {original!r}; nearest room types: "
-            f"{', '.join(near) if near else ', '.join(rooms[:5])}",
-            field="instruction",
+    def _noun_phrase(self, words: list[str], original: str, what: str) -> _Phrase:
+        """Category, attributes and vocabulary mapping of a noun phrase ("tall red bath vanity").
+
+        The head is the phrase's last word (or the word before "of ...": "stack of papers");
+        noun modifiers before it stay part of the category ("bed table"), never replacing it.
+        """
+        words = self._strip_det(list(words))
+        while words and words[-1] in lx.NP_TAIL_FILLERS:
+            words = words[:-1]
+        text = " ".join(words)
+        if not words:
+            raise InputError(
+                f"{what}: there is no object phrase in {original!r}; name an object, "
+                f"e.g. {self.nearest_categories([], 5)}",
+                field="instruction",
+            )
+        phrases = self._category_phrases
+        # vocabulary phrase ending at the last word, longest first (with the head singular)
+        vocab: tuple[str, int] | None = None
+        of_tail: list[str] = []
+        for n in range(min(5, len(words)), 0, -1):
+            span = words[-n:]
+            for cand in (" ".join(span), " ".join([*span[:-1], singular(span[-1])])):
+                if cand in phrases:
+                    vocab = (phrases[cand], n)
+                    break
+            if vocab is not None:
+                break
+        core = words
+        if vocab is None and "of" in words[1:-1]:
+            k = len(words) - 1 - words[::-1].index("of")
+            core, of_tail = words[:k], words[k:]
+            for n in range(min(4, len(core)), 0, -1):
+                span = core[-n:]
+                cand = " ".join([*span[:-1], singular(span[-1])])
+                if cand in phrases:
+                    vocab = (phrases[cand], n)
+                    break
+        head_len = vocab[1] if vocab is not None else 1
+        attrs, nouns = self._modifier_attributes(core[:-head_len])
+        head = core[-head_len:]
+        if vocab is None:
+            head = [*head[:-1], self._head_word(head[-1])]
+            fixed = self._typo(head[-1]) if not nouns else None
+            if fixed is not None and not of_tail:
+                log.debug("head %r read as %r", head[-1], fixed)
+                vocab, head = (fixed, 1), [fixed]
+        if not head or head[-1] in lx.GENERIC_HEADS or (
+            not nouns and vocab is None and not of_tail and head[-1] in self._attribute_words
+        ):
+            only = ", ".join(a.phrase() for a in attrs) or text
+            raise InputError(
+                f"{what}: {text!r} in {original!r} names no object, only attributes ({only}); "
+                f"name the object, e.g. {self.nearest_categories(words, 5)}",
+                field="instruction",
+            )
+        if not nouns and not of_tail and vocab is not None:
+            return _Phrase(vocab[0], tuple(attrs), (), text, True)
+        phrase = " ".join([*nouns, *head, *of_tail])
+        joined = phrase.replace(" ", "")
+        if not of_tail and joined in phrases:  # "book shelf" → bookshelf
+            return _Phrase(phrases[joined], tuple(attrs), (), text, True)
+        matches = (vocab[0],) if vocab is not None else ()
+        return _Phrase(phrase, tuple(attrs), matches, text, False)
+
+    def _head_word(self, word: str) -> str:
+        if word in _PLURAL_ONLY or word in lx.KNOWN_NOUNS:
+            return singular(word) if singular(word) in lx.KNOWN_NOUNS else word
+        return singular(word)
+
+    def _typo(self, word: str) -> str | None:
+        """The vocabulary word one typo from an unknown head (``None`` for real nouns)."""
+        if len(word) < 4 or word in lx.KNOWN_NOUNS:
+            return None
+        hits = {c for p, c in self._typo_targets.items() if _one_edit(word, p)}
+        return hits.pop() if len(hits) == 1 else None
+
+    # -- relations ----------------------------------------------------------------------
+    def _relation_at(self, words: list[str], i: int) -> tuple[int, str, str] | None:
+        """A relation phrase starting at ``words[i]``: (length, relation, phrase)."""
+        for rw, rel, phrase in self._relations:
+            n = len(rw)
+            if words[i : i + n] == rw:
+                return n, rel, phrase
+        return None
+
+    def _split_relations(
+        self, words: list[str], original: str
+    ) -> tuple[list[str], list[tuple[str, str, list[str]]]]:
+        """The target's words and its (relation, phrase, anchor words) in order."""
+        cuts: list[tuple[int, int, str, str]] = []
+        i = 1
+        while i < len(words):
+            hit = self._relation_at(words, i)
+            if hit is not None and i + hit[0] <= len(words):
+                n, rel, phrase = hit
+                # "between the sofa and the lamp" keeps its "and"; a bare "and" is no relation
+                cuts.append((i, n, rel, phrase))
+                i += n
+                continue
+            i += 1
+        if not cuts:
+            return words, []
+        target = words[: cuts[0][0]]
+        out: list[tuple[str, str, list[str]]] = []
+        for k, (start, n, rel, phrase) in enumerate(cuts):
+            end = cuts[k + 1][0] if k + 1 < len(cuts) else len(words)
+            out.append((rel, phrase, words[start + n : end]))
+        return target, out
+
+    def _anchor(self, words: list[str], original: str, phrase: str) -> Anchor:
+        words = [w for w in words if w not in ("it", "them")] or words
+        p = self._noun_phrase(words, original, f"the object after {phrase!r}")
+        return Anchor(
+            category=p.category,
+            attributes=p.attributes,
+            vocabulary_matches=p.vocabulary_matches,
+            text=p.text,
         )
+
+    def _relation(
+        self, rel: str, phrase: str, words: list[str], original: str
+    ) -> Relation:
+        if rel == "between":
+            if "and" not in words:
+                raise InputError(
+                    f"'between' in {original!r} needs two objects ('between the sofa and the "
+                    f"lamp'), got {' '.join(words)!r}",
+                    field="instruction",
+                )
+            k = words.index("and")
+            anchors = (
+                self._anchor(words[:k], original, phrase),
+                self._anchor(words[k + 1 :], original, phrase),
+            )
+        else:
+            if not self._strip_det(words):
+                raise InputError(
+                    f"the relation {phrase!r} in {original!r} has no object after it; say "
+                    f"what the target is {phrase} (e.g. {phrase} the "
+                    f"{self.vocabulary.categories[0]})",
+                    field="instruction",
+                )
+            anchors = (self._anchor(words, original, phrase),)
+        return Relation(relation=rel, anchors=anchors, text=" ".join([phrase, *words]))
+
+    # -- sentence pieces ----------------------------------------------------------------
+    def _strip_lead(self, words: list[str]) -> list[str]:
+        changed = True
+        while changed and words:
+            changed = False
+            for lead in self._leads:
+                if words[: len(lead)] == lead and len(words) > len(lead):
+                    words = words[len(lead) :]
+                    changed = True
+                    break
+        changed = True
+        while changed and words:
+            changed = False
+            for t in lx.TRAILERS:
+                tw = t.split()
+                if len(words) > len(tw) and words[-len(tw) :] == tw:
+                    words = words[: -len(tw)]
+                    changed = True
+        return words
+
+    @staticmethod
+    def strip_notes(text: str) -> tuple[str, list[str]]:
+        """``text`` without annotators' notes (parenthesised or "Note: ..."), and the notes."""
+        notes = [m.group(0).strip() for m in _PAREN_RE.finditer(text)]
+        text = _PAREN_RE.sub("", text)
+        m = _NOTE_RE.search(text)
+        if m:
+            notes.append(m.group(0).strip(" .;,"))
+            text = text[: m.start()]
+        return text.strip(), notes
+
+    def _ties(self, text: str, original: str) -> tuple[str, list[str]]:
+        """Replace each "Tie: A & B" by "A"; the room types A, B of the ties in order."""
+        rooms: list[str] = []
+
+        def sub(m: re.Match[str]) -> str:
+            for part in (m.group(1), m.group(2)):
+                room = self.room_type(part)
+                if room is None:
+                    raise InputError(
+                        f"unknown room {part.strip()!r} in the two-room area {m.group(0)!r} of "
+                        f"{original!r}; nearest room types: {self.nearest_rooms(_clean(part))}",
+                        field="instruction",
+                    )
+                rooms.append(room)
+            return " " + m.group(1) + " "
+
+        return _TIE_RE.sub(sub, text), rooms
+
+    def _find_room(
+        self, words: list[str], original: str
+    ) -> tuple[list[str], str | None]:
+        """Split "... in the <room> ..." off ``words``: (the other words, room type)."""
+        for idx in range(len(words) - 1, 0, -1):
+            if words[idx] not in _ROOM_PREPS:
+                continue
+            j = idx + 1
+            while j < len(words) and words[j] in lx.DETERMINERS:
+                j += 1
+            rest = words[j:]
+            if not rest:
+                continue
+            found = self._room_at(rest)
+            if found is not None:
+                room, n = found
+                tail = rest[n:]
+                if not tail or self._relation_at(tail, 0) is not None:
+                    return words[:idx] + tail, room
+                continue
+            # "in the <place>": a room we do not know (never an object relation)
+            end = next(
+                (k for k in range(len(rest)) if self._relation_at(rest, k) is not None),
+                len(rest),
+            )
+            place = rest[:end]
+            if place and (place[-1] in lx.PLACE_WORDS or place[-1].endswith("room")):
+                p = " ".join(place)
+                raise InputError(
+                    f"unknown room {p!r} in {original!r}; nearest room types: "
+                    f"{self.nearest_rooms(p)}",
+                    field="instruction",
+                )
+        return words, None
 
     # -- the protocol ------------------------------------------------------------------
     def parse(self, instruction: str) -> Goal:
-        """Parse ``instruction``; raises ``InputError`` when no category can be found."""
+        """Parse ``instruction``; raises ``InputError`` saying which part could not be read."""
         if not isinstance(instruction, str) or not instruction.strip():
             raise InputError("empty instruction", field="instruction")
-        t = self._strip_lead(_clean(instruction))
+        raw, tie_rooms = self._ties(instruction, instruction)
+        raw, _ = self.strip_notes(raw) if tie_rooms or "(" in raw or "ote" in raw else (raw, [])
+        words = self._strip_lead(_clean(raw).split())
+        if not words:
+            raise InputError(
+                f"no object in {instruction!r}; name one, e.g. "
+                f"{self.nearest_categories([], 5)}",
+                field="instruction",
+            )
         region: str | None = None
-        for sep in _REGION_SPLIT:
-            if sep in f" {t} ":
-                head, _, tail = f" {t} ".partition(sep)
-                # "with" only introduces a region when a room precedes it
-                if sep == " with " and not any(p in head + " " for p in _ROOM_PREPS):
-                    continue
-                t, region = head.strip(), tail.strip()
+        text = " " + " ".join(words) + " "
+        for sep in _REGION_SEPS:
+            k = text.find(f" {sep} ")
+            if k < 0:
+                continue
+            head = text[:k].split()
+            # a region follows a room: "the lamp in the bedroom that has a crib"
+            _, room_before = self._find_room(head, instruction)
+            if room_before is None:
+                continue
+            tail = text[k + len(sep) + 2 :].strip()
+            if tail:
+                words, region = head, tail
                 break
-        room: str | None = None
-        for prep in _ROOM_PREPS:
-            idx = f" {t} ".rfind(prep)
-            if idx >= 0:
-                head = f" {t} "[:idx].strip()
-                tail = f" {t} "[idx + len(prep) :].strip()
-                if head and tail:
-                    room = self._room(tail, instruction)
-                    t = head
-                    break
-        category, attrs = self._noun_phrase(t, instruction)
-        if region:
-            if room is None:
-                raise InputError(
-                    f"a region ({region!r}) needs a room in {instruction!r}", field="instruction"
-                )
+        words, room = self._find_room(words, instruction)
+        if tie_rooms and room is None:
+            room = tie_rooms[0]
+        target_words, rel_parts = self._split_relations(words, instruction)
+        target = self._noun_phrase(target_words, instruction, "the target")
+        relations = tuple(self._relation(r, p, w, instruction) for r, p, w in rel_parts)
+        attrs = list(target.attributes)
+        for rel, (_, phrase, _) in zip(relations, rel_parts, strict=True):
+            kind = "near" if phrase in lx.LEGACY_NEAR else rel.relation
+            for a in rel.anchors:
+                value = a.category if not a.vocabulary_matches else a.vocabulary_matches[0]
+                attrs.append(AttributeSpec(kind="relation", value=value, relation=kind))
+        if region is not None:
             gran = Granularity.REGION
         elif room is not None:
             gran = Granularity.ROOM
@@ -275,10 +591,14 @@ class RuleBasedParser:
             gran = Granularity.INSTANCE
         else:
             gran = Granularity.SCENE
+        others = tuple(dict.fromkeys(r for r in tie_rooms if r != room)) if room else ()
         return Goal(
             granularity=gran,
-            category=category,
+            category=target.category,
             room_type=room,
             region_description=region,
             attributes=tuple(attrs),
+            relations=relations,
+            vocabulary_matches=target.vocabulary_matches,
+            other_room_types=others,
         )
