@@ -132,7 +132,7 @@ def colour_compound(words: list[str], colours: dict[str, str]) -> tuple[str, int
 MATERIALS: dict[str, str] = {
     "wood": "wood", "wooden": "wood", "timber": "wood", "oak": "oak", "pine": "pine",
     "walnut": "walnut", "mahogany": "mahogany", "teak": "teak", "bamboo": "bamboo",
-    "metal": "metal", "metallic": "metal", "steel": "steel", "stainless": "stainless steel",
+    "metal": "metal", "metallic": "metal", "steel": "steel", "stainless": "stainless steel", "stainless steel": "stainless steel",
     "iron": "iron", "wrought iron": "wrought iron", "cast iron": "cast iron",
     "aluminium": "aluminium", "aluminum": "aluminium", "brass": "brass", "chrome": "chrome",
     "plastic": "plastic", "acrylic": "acrylic", "vinyl": "vinyl", "rubber": "rubber",
@@ -213,7 +213,7 @@ ATTRIBUTE_TABLES: tuple[tuple[str, dict[str, str]], ...] = (
 # -- relations ----------------------------------------------------------------------------
 RELATION_PHRASES: dict[str, str] = {
     "near": "near", "near to": "near", "nearby": "near", "close to": "near",
-    "closest to": "near", "nearest to": "near", "not far from": "near",
+    "closest to": "near", "nearest to": "near", "not far from": "near", "at": "near",
     "next to": "beside", "beside": "beside", "besides": "beside", "by": "beside",
     "alongside": "beside", "adjacent to": "beside", "right next to": "beside",
     "right beside": "beside", "directly next to": "beside", "to the side of": "beside",

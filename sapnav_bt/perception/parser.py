@@ -148,7 +148,7 @@ class RuleBasedParser:
         return {
             p: c
             for p, c in self._category_phrases.items()
-            if " " not in p and len(p) >= 4 and singular(p) == p
+            if " " not in p and len(p) >= 3 and singular(p) == p
         }
 
     @cached_property
@@ -197,6 +197,10 @@ class RuleBasedParser:
         """(words, canonical relation, written phrase), longest first."""
         rels = [(p.split(), r, p) for p, r in lx.RELATION_PHRASES.items()]
         return sorted(rels, key=lambda x: -len(x[0]))
+
+    @cached_property
+    def _lead_set(self) -> frozenset[str]:
+        return frozenset((*lx.LEADS, *lx.TRAILERS))
 
     @cached_property
     def _leads(self) -> list[list[str]]:
@@ -291,9 +295,12 @@ class RuleBasedParser:
                     kind, value = table[words[i]]
                     spec, used = AttributeSpec(kind=kind, value=value), 1  # type: ignore[arg-type]
             if spec is None:
-                rest.append(words[i])
-                i += 1
-                continue
+                fixed = self._attribute_typo(words[i])
+                if fixed is None:
+                    rest.append(words[i])
+                    i += 1
+                    continue
+                spec, used = fixed, 1
             nxt = i + used
             # "gold-framed", "white-sheeted", "glass-topped": the attribute with its text
             if (
@@ -329,29 +336,52 @@ class RuleBasedParser:
                 field="instruction",
             )
         phrases = self._category_phrases
+        extra: list[AttributeSpec] = []
+        # a relative clause of attributes: "the bed that is red"
+        for k in range(1, len(words)):
+            if words[k] in ("that", "which", "who"):
+                tail = [w for w in words[k + 1 :] if w not in ("is", "are", "looks", "look")]
+                got, left = self._modifier_attributes(tail)
+                if got and not left:
+                    words, extra = words[:k], got
+                    text = " ".join(words)
+                break
         # vocabulary phrase ending at the last word, longest first (with the head singular)
         vocab: tuple[str, int] | None = None
+        singular_head = False
         of_tail: list[str] = []
         for n in range(min(5, len(words)), 0, -1):
             span = words[-n:]
-            for cand in (" ".join(span), " ".join([*span[:-1], singular(span[-1])])):
+            one = " ".join([*span[:-1], singular(span[-1])])
+            for cand in (one, " ".join(span)):
                 if cand in phrases:
                     vocab = (phrases[cand], n)
+                    singular_head = cand == one
                     break
             if vocab is not None:
                 break
         core = words
-        if vocab is None and "of" in words[1:-1]:
+        if "of" in words[1:-1] and (vocab is None or "of" not in words[-vocab[1] :]):
             k = len(words) - 1 - words[::-1].index("of")
-            core, of_tail = words[:k], words[k:]
+            tail_vocab = vocab
+            core, of_tail, vocab = words[:k], words[k:], None
             for n in range(min(4, len(core)), 0, -1):
                 span = core[-n:]
                 cand = " ".join([*span[:-1], singular(span[-1])])
                 if cand in phrases:
                     vocab = (phrases[cand], n)
                     break
+            if vocab is None and tail_vocab is not None:
+                of_match: str | None = tail_vocab[0]
+            else:
+                of_match = None
+        else:
+            of_match = None
+            if singular_head:  # the head as its singular ("kitchen cabinets")
+                core = [*core[:-1], singular(core[-1])]
         head_len = vocab[1] if vocab is not None else 1
         attrs, nouns = self._modifier_attributes(core[:-head_len])
+        attrs += [a for a in extra if a not in attrs]
         head = core[-head_len:]
         if vocab is None:
             head = [*head[:-1], self._head_word(head[-1])]
@@ -360,7 +390,11 @@ class RuleBasedParser:
                 log.debug("head %r read as %r", head[-1], fixed)
                 vocab, head = (fixed, 1), [fixed]
         if not head or head[-1] in lx.GENERIC_HEADS or (
-            not nouns and vocab is None and not of_tail and head[-1] in self._attribute_words
+            not nouns
+            and vocab is None
+            and not of_tail
+            and (head[-1] in self._attribute_words or head[-1] in self._colours)
+            and head[-1] not in lx.KNOWN_NOUNS
         ):
             only = ", ".join(a.phrase() for a in attrs) or text
             raise InputError(
@@ -374,7 +408,7 @@ class RuleBasedParser:
         joined = phrase.replace(" ", "")
         if not of_tail and joined in phrases:  # "book shelf" → bookshelf
             return _Phrase(phrases[joined], tuple(attrs), (), text, True)
-        matches = (vocab[0],) if vocab is not None else ()
+        matches = (vocab[0],) if vocab is not None else (of_match,) if of_match else ()
         return _Phrase(phrase, tuple(attrs), matches, text, False)
 
     def _head_word(self, word: str) -> str:
@@ -382,11 +416,35 @@ class RuleBasedParser:
             return singular(word) if singular(word) in lx.KNOWN_NOUNS else word
         return singular(word)
 
+    @cached_property
+    def _attribute_typo_targets(self) -> dict[str, AttributeSpec]:
+        out: dict[str, AttributeSpec] = {}
+        for w, (kind, value) in self._attribute_words.items():
+            if " " not in w and len(w) >= 5:
+                out[w] = AttributeSpec(kind=kind, value=value)  # type: ignore[arg-type]
+        for w, value in self._colours.items():
+            if " " not in w and len(w) >= 5 and w not in lx.AMBIGUOUS_COLOURS:
+                out[w] = AttributeSpec(kind="colour", value=value)
+        return out
+
+    def _attribute_typo(self, word: str) -> AttributeSpec | None:
+        """The attribute one typo from an unknown modifier ("blakc" → black), else ``None``."""
+        if len(word) < 5 or word in lx.KNOWN_NOUNS or word in self._category_phrases:
+            return None
+        hits = {
+            spec for w, spec in self._attribute_typo_targets.items() if _one_edit(word, w)
+        }
+        return hits.pop() if len(hits) == 1 else None
+
     def _typo(self, word: str) -> str | None:
         """The vocabulary word one typo from an unknown head (``None`` for real nouns)."""
-        if len(word) < 4 or word in lx.KNOWN_NOUNS:
+        if len(word) < 3 or word in lx.KNOWN_NOUNS:
             return None
-        hits = {c for p, c in self._typo_targets.items() if _one_edit(word, p)}
+        hits = {
+            c
+            for p, c in self._typo_targets.items()
+            if _one_edit(word, p) and (len(word) >= 4 or sorted(word) == sorted(p))
+        }
         return hits.pop() if len(hits) == 1 else None
 
     # -- relations ----------------------------------------------------------------------
@@ -514,6 +572,9 @@ class RuleBasedParser:
         for idx in range(len(words) - 1, 0, -1):
             if words[idx] not in _ROOM_PREPS:
                 continue
+            rel = self._relation_at(words, idx)
+            if rel is not None and rel[0] > 1:
+                continue  # "in front of", "in between", "in the corner of"
             j = idx + 1
             while j < len(words) and words[j] in lx.DETERMINERS:
                 j += 1
@@ -548,9 +609,9 @@ class RuleBasedParser:
         if not isinstance(instruction, str) or not instruction.strip():
             raise InputError("empty instruction", field="instruction")
         raw, tie_rooms = self._ties(instruction, instruction)
-        raw, _ = self.strip_notes(raw) if tie_rooms or "(" in raw or "ote" in raw else (raw, [])
+        raw, _ = self.strip_notes(raw)
         words = self._strip_lead(_clean(raw).split())
-        if not words:
+        if not words or " ".join(words) in self._lead_set:
             raise InputError(
                 f"no object in {instruction!r}; name one, e.g. "
                 f"{self.nearest_categories([], 5)}",
@@ -576,6 +637,17 @@ class RuleBasedParser:
             room = tie_rooms[0]
         target_words, rel_parts = self._split_relations(words, instruction)
         target = self._noun_phrase(target_words, instruction, "the target")
+        kept: list[tuple[str, str, list[str]]] = []
+        for r, p, w in rel_parts:
+            bare = self._strip_det(w)
+            if bare and all(x in ("it", "them", "this", "that", "one") for x in bare):
+                continue  # "with a mirror above it": refers back to the target
+            place = self.room_type(" ".join(bare)) if r in ("inside", "in_corner_of") else None
+            if place is not None and bare and bare[-1] not in ("bed", "bath", "toilet"):
+                room = room or place  # "in the corner of the living room"
+                continue
+            kept.append((r, p, w))
+        rel_parts = kept
         relations = tuple(self._relation(r, p, w, instruction) for r, p, w in rel_parts)
         attrs = list(target.attributes)
         for rel, (_, phrase, _) in zip(relations, rel_parts, strict=True):

@@ -25,7 +25,7 @@ from functools import cache
 import numpy as np
 import numpy.typing as npt
 
-from ...core.errors import PerceptionError, UnknownCategoryError
+from ...core.errors import InputError, PerceptionError, UnknownCategoryError
 from ...core.types import AttributeSpec, Observation
 from ...core.vocabulary import load_vocabulary
 from ..answers import (
@@ -377,13 +377,20 @@ class SimTargetVerifier:
 
     def _p_right(self, kind: str, q: float) -> float:
         p = self.config.verifier
-        curve = {
+        curves = {
             "colour": p.colour,
             "size": p.size,
             "shape": p.shape,
             "material": p.material,
             "relation": p.colour,
-        }[kind]
+        }
+        if kind not in curves:
+            # instructions may name kinds the simulated world does not model ("striped")
+            raise InputError(
+                f"the simulated verifier models {', '.join(curves)} attributes, not {kind!r}",
+                field="attributes",
+            )
+        curve = curves[kind]
         return lerp(curve.p_max, curve.p_min, 1.0 - q)
 
     def verify(
