@@ -236,6 +236,8 @@ RELATION_PHRASES: dict[str, str] = {
     "at the head of": "at_head_of", "at head of": "at_head_of",
     "near the head of": "at_head_of", "with": "with", "that has": "with", "which has": "with",
     "having": "with", "holding": "with", "containing": "with", "that holds": "with",
+    "full of": "with", "filled with": "with", "covered with": "with", "covered in": "with",
+    "hanging on": "on", "hung on": "on", "mounted on": "on", "hanging from": "on",
     "with a": "with", "against": "against", "leaning against": "against",
     "up against": "against", "pushed against": "against", "facing": "facing",
     "that faces": "facing", "facing towards": "facing", "facing toward": "facing",

@@ -37,7 +37,7 @@ from functools import cache, cached_property
 import inflect
 
 from ..core.errors import InputError, UnknownCategoryError
-from ..core.types import Anchor, AttributeSpec, Goal, Granularity, Relation
+from ..core.types import RELATION_KINDS, Anchor, AttributeSpec, Goal, Granularity, Relation
 from ..core.vocabulary import Vocabulary, load_vocabulary
 from . import lexicon as lx
 
@@ -319,7 +319,9 @@ class RuleBasedParser:
             i = nxt
         return attrs, rest
 
-    def _noun_phrase(self, words: list[str], original: str, what: str) -> _Phrase:
+    def _noun_phrase(
+        self, words: list[str], original: str, what: str, keep_modifiers: bool = False
+    ) -> _Phrase:
         """Category, attributes and vocabulary mapping of a noun phrase ("tall red bath vanity").
 
         The head is the phrase's last word (or the word before "of ...": "stack of papers");
@@ -380,7 +382,10 @@ class RuleBasedParser:
             if singular_head:  # the head as its singular ("kitchen cabinets")
                 core = [*core[:-1], singular(core[-1])]
         head_len = vocab[1] if vocab is not None else 1
-        attrs, nouns = self._modifier_attributes(core[:-head_len])
+        if keep_modifiers:
+            attrs, nouns = [], list(core[:-head_len])
+        else:
+            attrs, nouns = self._modifier_attributes(core[:-head_len])
         attrs += [a for a in extra if a not in attrs]
         head = core[-head_len:]
         if vocab is None:
@@ -494,6 +499,10 @@ class RuleBasedParser:
         self, rel: str, phrase: str, words: list[str], original: str
     ) -> Relation:
         if rel == "between":
+            bare = self._strip_det(words)
+            if "and" not in words and words[:2] in (["the", "two"], ["two"]) and bare:
+                one = self._anchor(bare, original, phrase)  # "between the two beds"
+                return Relation(relation=rel, anchors=(one, one), text=" ".join([phrase, *words]))
             if "and" not in words:
                 raise InputError(
                     f"'between' in {original!r} needs two objects ('between the sofa and the "
@@ -515,6 +524,64 @@ class RuleBasedParser:
                 )
             anchors = (self._anchor(words, original, phrase),)
         return Relation(relation=rel, anchors=anchors, text=" ".join([phrase, *words]))
+
+    # -- canonical forms (shared with the LLM parser) ---------------------------------------
+    def object_phrase(
+        self, phrase: str, what: str = "the object", keep_modifiers: bool = False
+    ) -> Anchor:
+        """A free noun phrase ("Kitchen cabinets", "white-sheeted bed") in canonical form: the
+        vocabulary category or the phrase itself, its attributes and vocabulary matches.
+        ``keep_modifiers`` reads every modifier as part of the name ("paper towel holder"):
+        for a phrase already stripped of its attributes, as the LLM parser's are."""
+        p = self._noun_phrase(_clean(phrase).split(), phrase, what, keep_modifiers)
+        return Anchor(
+            category=p.category,
+            attributes=p.attributes,
+            vocabulary_matches=p.vocabulary_matches,
+            text=p.text,
+        )
+
+    def attribute(self, kind: str, value: str) -> AttributeSpec:
+        """An attribute with its value as the lexicon writes it ("Gray" → grey, "wooden" → wood);
+        a value the lexicon does not know is kept (lower case)."""
+        v = " ".join(_clean(value).split())
+        if not v:
+            raise InputError(f"empty {kind} value", field="attributes")
+        if kind == "colour":
+            c = lx.colour_compound(v.split(), self._colours)
+            if c is not None and c[1] == len(v.split()):
+                v = c[0]
+        elif v in self._attribute_words and self._attribute_words[v][0] == kind:
+            v = self._attribute_words[v][1]
+        return AttributeSpec(kind=kind, value=v)  # type: ignore[arg-type]
+
+    def relation_kind(self, relation: str) -> str:
+        """A relation word or canonical name as a canonical relation ("next to" → beside)."""
+        r = " ".join(_clean(relation).split())
+        if r.replace(" ", "_") in RELATION_KINDS:
+            return r.replace(" ", "_")
+        if r in lx.RELATION_PHRASES:
+            return lx.RELATION_PHRASES[r]
+        raise InputError(
+            f"unknown relation {relation!r}; use one of {', '.join(RELATION_KINDS)}",
+            field="relations",
+        )
+
+    @staticmethod
+    def mirror(relations: tuple[Relation, ...], near: tuple[bool, ...]) -> list[AttributeSpec]:
+        """The flat ``relation`` attributes of ``relations`` (for verifiers reading attributes);
+        ``near[i]`` writes relation ``i`` as "near" (the first parser's reading of its
+        phrases). The value is the anchor's category, or its first vocabulary match."""
+        out: list[AttributeSpec] = []
+        for rel, as_near in zip(relations, near, strict=True):
+            for a in rel.anchors:
+                value = a.vocabulary_matches[0] if a.vocabulary_matches else a.category
+                out.append(
+                    AttributeSpec(
+                        kind="relation", value=value, relation="near" if as_near else rel.relation
+                    )
+                )
+        return out
 
     # -- sentence pieces ----------------------------------------------------------------
     def _strip_lead(self, words: list[str]) -> list[str]:
@@ -650,11 +717,7 @@ class RuleBasedParser:
         rel_parts = kept
         relations = tuple(self._relation(r, p, w, instruction) for r, p, w in rel_parts)
         attrs = list(target.attributes)
-        for rel, (_, phrase, _) in zip(relations, rel_parts, strict=True):
-            kind = "near" if phrase in lx.LEGACY_NEAR else rel.relation
-            for a in rel.anchors:
-                value = a.category if not a.vocabulary_matches else a.vocabulary_matches[0]
-                attrs.append(AttributeSpec(kind="relation", value=value, relation=kind))
+        attrs += self.mirror(relations, tuple(p in lx.LEGACY_NEAR for _, p, _ in rel_parts))
         if region is not None:
             gran = Granularity.REGION
         elif room is not None:

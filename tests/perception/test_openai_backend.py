@@ -186,18 +186,26 @@ def test_parse_canonicalises_through_the_vocabulary(fake_server: Any, vlm: OpenA
     assert "Find the red couch near the TV" in _user_text(fake_server.requests[0])
 
 
-def test_parse_unknown_category_is_an_input_error(fake_server: Any, vlm: OpenAIVLM) -> None:
-    fake_server.answer(
-        {
-            "granularity": "scene",
-            "category": "sofaa",
-            "room_type": None,
-            "region_description": None,
-            "attributes": [],
-        }
-    )
-    with pytest.raises(UnknownCategoryError, match=r"sofaa.*nearest: sofa") as info:
-        vlm.parse("Find the sofaa")
+def test_parse_keeps_an_unknown_category_and_rejects_an_unknown_room(
+    fake_server: Any, vlm: OpenAIVLM
+) -> None:
+    reply = {
+        "granularity": "scene",
+        "category": "Bath Vanities",
+        "room_type": None,
+        "other_room_types": [],
+        "region_description": None,
+        "attributes": [],
+        "relations": [],
+    }
+    fake_server.answer(reply)
+    goal = vlm.parse("Find the bath vanity")
+    assert goal.category == "bath vanity" and goal.vocabulary_matches == ()
+    fake_server.answer({**reply, "category": "sofaa"})
+    assert vlm.parse("Find the sofaa").category == "sofa"  # one typo from a vocabulary word
+    fake_server.answer({**reply, "granularity": "room", "room_type": "dungeon"})
+    with pytest.raises(UnknownCategoryError, match=r"dungeon.*nearest") as info:
+        vlm.parse("Find the sofa in the dungeon")
     assert isinstance(info.value, InputError)
     with pytest.raises(InputError, match="empty"):
         vlm.parse("   ")

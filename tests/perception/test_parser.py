@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from sapnav_bt.core import AttributeSpec, Goal, Granularity, InputError
+from sapnav_bt.core.types import Anchor, Relation
 from sapnav_bt.perception.parser import RuleBasedParser
 
 P = RuleBasedParser()
@@ -16,7 +17,7 @@ P = RuleBasedParser()
         ("Find the sofa", Goal(granularity=Granularity.SCENE, category="sofa")),
         ("Find the couch", Goal(granularity=Granularity.SCENE, category="sofa")),
         ("go to the TV", Goal(granularity=Granularity.SCENE, category="tv")),
-        ("Find the side tables", None),
+        ("Find the side tables", Goal(granularity=Granularity.SCENE, category="side table")),
         (
             "Find the lamp in the bedroom",
             Goal(granularity=Granularity.ROOM, category="lamp", room_type="bedroom"),
@@ -56,6 +57,13 @@ P = RuleBasedParser()
                 granularity=Granularity.INSTANCE,
                 category="office chair",
                 attributes=(AttributeSpec(kind="relation", value="desk", relation="near"),),
+                relations=(
+                    Relation(
+                        relation="near",
+                        anchors=(Anchor(category="desk", text="desk"),),
+                        text="near the desk",
+                    ),
+                ),
             ),
         ),
         (
@@ -90,11 +98,12 @@ def test_templates_and_free_forms(text: str, goal: Goal | None) -> None:
 
 
 def test_unparseable_text_names_nearest_entries() -> None:
-    with pytest.raises(InputError, match=r"nearest vocabulary entries: .*sofa"):
-        P.parse("find the sofaa")
+    assert P.parse("find the sofaa").category == "sofa"  # one typo from a vocabulary word
+    with pytest.raises(InputError, match=r"names no object, only attributes \(red\)"):
+        P.parse("find the red one")
     with pytest.raises(InputError, match="empty"):
         P.parse("   ")
     with pytest.raises(InputError, match="nearest room types"):
-        P.parse("Find the lamp in the dungeon")
-    with pytest.raises(InputError, match="cannot tell"):
-        P.parse("Find the chair near the spaceship")
+        P.parse("Find the lamp in the ballroom")
+    with pytest.raises(InputError, match="has no object after it"):
+        P.parse("Find the chair near the")

@@ -21,7 +21,15 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from ...core.errors import InputError, UnknownCategoryError
-from ...core.types import AttributeKind, AttributeSpec, Goal, Granularity, Observation
+from ...core.types import (
+    RELATION_KINDS,
+    AttributeKind,
+    AttributeSpec,
+    Goal,
+    Granularity,
+    Observation,
+    Relation,
+)
 from ...core.vocabulary import Vocabulary, load_vocabulary
 from ..answers import (
     AttributeVerdict,
@@ -34,6 +42,7 @@ from ..answers import (
     Sufficiency,
     Verification,
 )
+from ..parser import RuleBasedParser
 from .breaker import BreakerPool
 from .client import AnswerRejectedError, ChatClient, OpenAIConfig, Usage
 from .images import crop_candidate, encode_image, highlight_candidate, stitch_views
@@ -45,7 +54,17 @@ SYSTEM_PROMPT = (
     "from what the images show, and reply with a single JSON object only."
 )
 
-ATTRIBUTE_KINDS: tuple[AttributeKind, ...] = ("colour", "material", "size", "shape", "relation")
+ATTRIBUTE_KINDS: tuple[AttributeKind, ...] = (
+    "colour",
+    "material",
+    "size",
+    "shape",
+    "pattern",
+    "state",
+    "position",
+    "style",
+    "relation",
+)
 
 
 @cache
@@ -83,7 +102,7 @@ SUFFICIENCY_SCHEMA = _object({"visibility": _SCORE, "perspective": _SCORE})
 
 
 def parse_schema() -> dict[str, Any]:
-    """The structured goal an LLM returns for an instruction."""
+    """The structured goal an LLM returns for an instruction (the rule parser's fields)."""
     nullable = {"type": ["string", "null"]}
     attribute = _object(
         {
@@ -92,13 +111,24 @@ def parse_schema() -> dict[str, Any]:
             "relation": nullable,
         }
     )
+    anchor = _object(
+        {"category": {"type": "string"}, "attributes": {"type": "array", "items": attribute}}
+    )
+    relation = _object(
+        {
+            "relation": {"type": "string", "enum": list(RELATION_KINDS)},
+            "anchors": {"type": "array", "items": anchor, "minItems": 1, "maxItems": 2},
+        }
+    )
     return _object(
         {
             "granularity": {"type": "string", "enum": [g.value for g in Granularity]},
             "category": {"type": "string"},
             "room_type": nullable,
+            "other_room_types": {"type": "array", "items": {"type": "string"}},
             "region_description": nullable,
             "attributes": {"type": "array", "items": attribute},
+            "relations": {"type": "array", "items": relation},
         }
     )
 
@@ -124,30 +154,84 @@ class _AttributeReply(_Reply):
     relation: str | None = None
 
 
+class _AnchorReply(_Reply):
+    category: str = Field(min_length=1)
+    attributes: tuple[_AttributeReply, ...] = ()
+
+
+class _RelationReply(_Reply):
+    relation: str = Field(min_length=1)
+    anchors: tuple[_AnchorReply, ...] = Field(min_length=1, max_length=2)
+
+
 class _ParseReply(_Reply):
     granularity: Granularity
     category: str = Field(min_length=1)
     room_type: str | None = None
+    other_room_types: tuple[str, ...] = ()
     region_description: str | None = None
     attributes: tuple[_AttributeReply, ...] = ()
+    relations: tuple[_RelationReply, ...] = ()
 
-    def goal(self, category: str, room_type: str | None) -> Goal:
-        """The core goal with the given (canonical) names."""
-        attrs = tuple(
-            AttributeSpec(
-                kind=a.kind,
-                value=a.value.strip().lower(),
-                relation=(a.relation or "near") if a.kind == "relation" else None,
-            )
+    def goal(self, parser: RuleBasedParser, instruction: str) -> Goal:
+        """The core goal, every name in the rule parser's canonical form (vocabulary category
+        or the phrase, lexicon attribute values, canonical relations and room types).
+
+        A relation written the old way, as an attribute of kind ``relation`` whose value is
+        the anchor, becomes a relation too. Raises ``InputError`` (``UnknownCategoryError``
+        for a room) naming the bad value and the instruction.
+        """
+        where = f" (parsed from instruction {instruction!r})"
+        target = parser.object_phrase(self.category, "the parsed category", keep_modifiers=True)
+        attrs = list(target.attributes)
+        for a in self.attributes:
+            if a.kind != "relation":
+                spec = parser.attribute(a.kind, a.value)
+                if spec not in attrs:
+                    attrs.append(spec)
+        raw_rel = [(r.relation, r.anchors) for r in self.relations] + [
+            (a.relation or "near", (_AnchorReply(category=a.value),))
             for a in self.attributes
-        )
-        region = (self.region_description or "").strip() or None
+            if a.kind == "relation"
+        ]
+        relations: list[Relation] = []
+        near: list[bool] = []
+        for rel, anchors in raw_rel:
+            kind = parser.relation_kind(rel)
+            built = []
+            for an in anchors:
+                anchor = parser.object_phrase(
+                    an.category, f"the anchor of {rel!r}", keep_modifiers=True
+                )
+                extra = tuple(parser.attribute(x.kind, x.value) for x in an.attributes)
+                both = tuple(dict.fromkeys((*anchor.attributes, *extra)))
+                built.append(anchor.model_copy(update={"attributes": both}))
+            relations.append(Relation(relation=kind, anchors=tuple(built)))
+            near.append(kind == "near")
+        attrs += parser.mirror(tuple(relations), tuple(near))
+        rooms: list[str] = []
+        for name in (self.room_type, *self.other_room_types):
+            if not name:
+                continue
+            room = parser.room_type(name)
+            if room is None:
+                raise UnknownCategoryError(
+                    f"unknown room type {name!r}; nearest: {parser.nearest_rooms(name)}{where}",
+                    field="room type",
+                )
+            if room not in rooms:
+                rooms.append(room)
+        region = (self.region_description or "").strip()
+        region = " ".join(parser.strip_notes(region)[0].lower().split()) or None
         return Goal(
             granularity=self.granularity,
-            category=category,
-            room_type=room_type,
+            category=target.category,
+            room_type=rooms[0] if rooms else None,
             region_description=region,
-            attributes=attrs,
+            attributes=tuple(attrs),
+            relations=tuple(relations),
+            vocabulary_matches=target.vocabulary_matches,
+            other_room_types=tuple(rooms[1:]),
         )
 
 
@@ -169,6 +253,7 @@ class OpenAIVLM:
         self.config = config
         self.vocabulary = vocabulary if vocabulary is not None else load_vocabulary()
         self._stats: CallStats | None = None
+        self._rule_parser = RuleBasedParser(self.vocabulary)
         self.client = ChatClient(config, on_usage=self._record_usage, breakers=breakers)
 
     def __repr__(self) -> str:
@@ -321,10 +406,13 @@ class OpenAIVLM:
 
     # -- InstructionParser ----------------------------------------------------------------
     def parse(self, instruction: str) -> ParsedGoal:
-        """Instruction → core ``Goal``; names canonicalised through the vocabulary.
+        """Instruction → core ``Goal`` with the rule parser's structure (open-vocabulary
+        category, attributes, relations with anchors, tie rooms), every name canonicalised
+        as the rule parser writes it (:meth:`_ParseReply.goal`).
 
-        Raises ``UnknownCategoryError`` (an ``InputError``) naming the value and its nearest
-        vocabulary entries when the parsed category or room type is unknown.
+        A reply whose names cannot be read (an anchor with no object, an unknown relation) is
+        re-asked; an unknown room type raises ``UnknownCategoryError`` (an ``InputError``)
+        naming the value and its nearest room types.
         """
         if not instruction.strip():
             raise InputError("empty instruction", field="instruction")
@@ -337,13 +425,19 @@ class OpenAIVLM:
             materials=", ".join(v.materials),
             sizes=", ".join(v.sizes),
             shapes=", ".join(v.shapes),
+            relations=", ".join(RELATION_KINDS),
         )
         schema = parse_schema()
+        parser = self._rule_parser
 
         def check(data: dict[str, Any]) -> Goal:
-            reply = _ParseReply.model_validate(data)
             # Level consistency (a room goal names a room) is the model's job: re-ask if not.
-            return reply.goal(reply.category, reply.room_type)
+            try:
+                return _ParseReply.model_validate(data).goal(parser, instruction)
+            except InputError as exc:
+                if isinstance(exc, UnknownCategoryError):
+                    raise  # an unknown room: the model was told the list; no re-ask
+                raise AnswerRejectedError(str(exc)) from exc
 
         data, _ = self.client.complete_json(
             "parse",
@@ -352,12 +446,6 @@ class OpenAIVLM:
             "parse_instruction",
             validate=check,
         )
-        reply = _ParseReply.model_validate(data)
-        try:
-            category = v.canonical_category(reply.category)
-            room = v.canonical_room_type(reply.room_type) if reply.room_type else None
-        except UnknownCategoryError as exc:
-            raise UnknownCategoryError(f"{exc} (parsed from instruction {instruction!r})") from exc
-        goal = reply.goal(category, room)
+        goal = _ParseReply.model_validate(data).goal(parser, instruction)
         log.debug("parsed %r → %s", instruction, goal)
         return goal
