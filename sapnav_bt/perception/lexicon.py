@@ -132,7 +132,8 @@ def colour_compound(words: list[str], colours: dict[str, str]) -> tuple[str, int
 MATERIALS: dict[str, str] = {
     "wood": "wood", "wooden": "wood", "timber": "wood", "oak": "oak", "pine": "pine",
     "walnut": "walnut", "mahogany": "mahogany", "teak": "teak", "bamboo": "bamboo",
-    "metal": "metal", "metallic": "metal", "steel": "steel", "stainless": "stainless steel", "stainless steel": "stainless steel",
+    "metal": "metal", "metallic": "metal", "steel": "steel", "stainless": "stainless steel",
+    "stainless steel": "stainless steel",
     "iron": "iron", "wrought iron": "wrought iron", "cast iron": "cast iron",
     "aluminium": "aluminium", "aluminum": "aluminium", "brass": "brass", "chrome": "chrome",
     "plastic": "plastic", "acrylic": "acrylic", "vinyl": "vinyl", "rubber": "rubber",
@@ -334,19 +335,20 @@ KNOWN_NOUNS = frozenset(
      "charger", "outlet", "switch", "light switch", "thermostat", "alarm", "smoke detector",
      "vent", "heater", "air conditioner", "humidifier", "purifier", "plate", "dish", "dishes",
      "glass", "wine glass", "jar", "can", "pot", "pan", "kettle", "toaster", "blender", "mixer",
-     "coffee maker", "coffee machine", "oven", "range hood", "hood", "sink", "tray", "cutting board",
+     "coffee maker", "coffee machine", "oven", "range hood", "hood", "sink", "tray",
+     "cutting board",
      "knife", "fork", "spoon", "utensil", "napkin", "tablecloth", "placemat", "fruit", "apple",
      "banana", "orange", "flower", "flowers", "vase", "pillow", "rug", "mat", "doormat", "stair",
      "stairs", "staircase", "railing", "banister", "column", "pillar", "beam", "ceiling",
      "wall", "floor", "corner", "shelf", "rack", "hook", "stand", "nightstand", "ottoman",
      "footstool", "pouf", "beanbag", "bean bag", "recliner", "loveseat", "futon", "hammock",
      "bunk bed", "cradle", "high chair", "playpen", "toy", "doll", "ball", "game", "puzzle",
-     "guitar", "drum", "piano", "keyboard", "speaker", "stereo", "radio", "record player",
-     "projector", "screen", "camera", "painting", "print", "photograph", "photo", "frame",
+     "guitar", "drum", "piano", "speaker", "stereo", "radio", "record player",
+     "projector", "camera", "painting", "print", "photograph", "photo", "frame",
      "mirror", "clock", "watch", "lamp", "lampshade", "chandelier", "sconce", "bulb", "fixture",
-     "plant", "tree", "cactus", "succulent", "planter", "pot", "bin", "container", "crate",
+     "plant", "tree", "cactus", "succulent", "planter", "bin", "container", "crate",
      "chest", "trunk", "locker", "cupboard", "pantry", "hutch", "credenza", "console",
-     "cabinet", "vanity", "counter", "bar", "island", "stool", "bench", "seat", "chair",
+     "cabinet", "counter", "bar", "island", "stool", "bench", "seat", "chair",
      "sofa", "couch", "desk", "bed", "crib", "wardrobe", "closet", "dresser", "bookcase",
      "book", "books", "magazine", "newspaper", "paper", "papers", "folder", "binder",
      "notebook", "pen", "pencil", "printer", "computer", "laptop", "tablet", "tv", "television",
@@ -359,13 +361,15 @@ KNOWN_NOUNS = frozenset(
      "refrigerator", "fridge", "freezer", "dishwasher", "washer", "dryer", "tumble dryer",
      "water heater", "boiler", "pipe", "tank", "fountain", "aquarium", "cage", "bed frame",
      "pet bed", "dog bed", "litter box", "cat tree", "plush", "teddy", "sign", "label", "note",
-     "art", "artwork", "decor", "wreath", "garland", "light", "lights", "wine", "rack"}
+     "art", "artwork", "decor", "wreath", "garland", "light", "lights", "wine"}
 )  # fmt: skip
 """Household nouns outside the vocabulary (LangMap's kind of categories): a head noun here is
 kept as written, never "corrected" to a vocabulary word one typo away ("tower" is no
 "towel")."""
 
-GENERIC_HEADS = frozenset({"one", "ones", "thing", "things", "object", "objects", "item", "items", "stuff"})
+GENERIC_HEADS = frozenset(
+    {"one", "ones", "thing", "things", "object", "objects", "item", "items", "stuff"}
+)
 """Heads that name no object ("the red one"): the phrase names attributes only."""
 
 NP_TAIL_FILLERS = frozenset(

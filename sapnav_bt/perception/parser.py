@@ -77,19 +77,27 @@ def _clean(text: str) -> str:
     return " ".join(t.split())
 
 
+_IRREGULAR_PLURAL_ENDINGS = ("men", "ice", "ren", "eet", "eeth", "ople", "ese", "i", "a", "ae")
+
+
 @cache
 def singular(word: str) -> str:
-    """The singular of a noun by ``inflect`` (the word itself when it is not a plural)."""
+    """The singular of a noun by ``inflect`` (the word itself when it is not a plural).
+
+    Words that cannot be an English plural (no final "s" and no irregular plural ending,
+    "mice", "children", "cacti") skip inflect, which costs about 0.2 ms a word."""
     if len(word) < 3 or word.endswith(("ss", "us", "is")):
         return word
-    out = _INFLECT.singular_noun(word)  # type: ignore[arg-type]
+    if not word.endswith("s") and not word.endswith(_IRREGULAR_PLURAL_ENDINGS):
+        return word
+    out = _INFLECT.singular_noun(word)
     return out if isinstance(out, str) and out else word
 
 
 @cache
 def plural(phrase: str) -> str:
     """The plural of a noun phrase by ``inflect`` ("chest of drawers" → "chests of drawers")."""
-    return str(_INFLECT.plural_noun(phrase))  # type: ignore[arg-type]
+    return str(_INFLECT.plural_noun(phrase))
 
 
 def _one_edit(a: str, b: str) -> bool:
@@ -99,7 +107,9 @@ def _one_edit(a: str, b: str) -> bool:
     if len(a) == len(b):
         diff = [i for i in range(len(a)) if a[i] != b[i]]
         return len(diff) == 1 or (
-            len(diff) == 2 and diff[1] == diff[0] + 1 and a[diff[0]] == b[diff[1]]
+            len(diff) == 2
+            and diff[1] == diff[0] + 1
+            and a[diff[0]] == b[diff[1]]
             and a[diff[1]] == b[diff[0]]
         )
     short, long_ = (a, b) if len(a) < len(b) else (b, a)
@@ -122,6 +132,8 @@ class RuleBasedParser:
 
     def __init__(self, vocabulary: Vocabulary | None = None) -> None:
         self.vocabulary = vocabulary or load_vocabulary()
+        self._room_memo: dict[str, str | None] = {}
+        self._typo_memo: dict[str, str | AttributeSpec | None] = {}
 
     # -- tables (built once per parser) -------------------------------------------------
     @cached_property
@@ -193,6 +205,10 @@ class RuleBasedParser:
         return out
 
     @cached_property
+    def _room_name_list(self) -> list[str]:
+        return list(self._room_names)
+
+    @cached_property
     def _relations(self) -> list[tuple[list[str], str, str]]:
         """(words, canonical relation, written phrase), longest first."""
         rels = [(p.split(), r, p) for p, r in lx.RELATION_PHRASES.items()]
@@ -230,7 +246,17 @@ class RuleBasedParser:
 
     # -- rooms --------------------------------------------------------------------------
     def room_type(self, phrase: str) -> str | None:
-        """The vocabulary room type a room name means ("rec room" → playroom), else ``None``."""
+        """The vocabulary room type a room name means ("rec room" → playroom), else ``None``.
+
+        Memoised per parser: the fuzzy match for typos ("bedrom") costs about a millisecond."""
+        if phrase in self._room_memo:
+            return self._room_memo[phrase]
+        found = self._room_type(phrase)
+        if len(self._room_memo) < 100_000:
+            self._room_memo[phrase] = found
+        return found
+
+    def _room_type(self, phrase: str) -> str | None:
         words = [w for w in _clean(phrase).split() if w not in lx.DETERMINERS]
         p = " ".join(words)
         if p in self._room_names:
@@ -239,8 +265,8 @@ class RuleBasedParser:
             return self.vocabulary.canonical_room_type(p)
         except UnknownCategoryError:
             pass
-        if len(p) >= 5:
-            near = difflib.get_close_matches(p, list(self._room_names), n=1, cutoff=0.84)
+        if len(p) >= 5 and len(words) <= 3:
+            near = difflib.get_close_matches(p, self._room_name_list, n=1, cutoff=0.84)
             if near:
                 return self._room_names[near[0]]
         return None
@@ -267,9 +293,7 @@ class RuleBasedParser:
             words = words[1:]
         return words
 
-    def _modifier_attributes(
-        self, words: list[str]
-    ) -> tuple[list[AttributeSpec], list[str]]:
+    def _modifier_attributes(self, words: list[str]) -> tuple[list[AttributeSpec], list[str]]:
         """Attributes among the words before a head, and the words that are not attributes."""
         attrs: list[AttributeSpec] = []
         rest: list[str] = []
@@ -290,10 +314,10 @@ class RuleBasedParser:
             if spec is None:
                 if i + 1 < len(words) and two in table:
                     kind, value = table[two]
-                    spec, used = AttributeSpec(kind=kind, value=value), 2  # type: ignore[arg-type]
+                    spec, used = AttributeSpec(kind=kind, value=value), 2
                 elif words[i] in table:
                     kind, value = table[words[i]]
-                    spec, used = AttributeSpec(kind=kind, value=value), 1  # type: ignore[arg-type]
+                    spec, used = AttributeSpec(kind=kind, value=value), 1
             if spec is None:
                 fixed = self._attribute_typo(words[i])
                 if fixed is None:
@@ -382,6 +406,7 @@ class RuleBasedParser:
             if singular_head:  # the head as its singular ("kitchen cabinets")
                 core = [*core[:-1], singular(core[-1])]
         head_len = vocab[1] if vocab is not None else 1
+        attrs: list[AttributeSpec]
         if keep_modifiers:
             attrs, nouns = [], list(core[:-head_len])
         else:
@@ -394,12 +419,16 @@ class RuleBasedParser:
             if fixed is not None and not of_tail:
                 log.debug("head %r read as %r", head[-1], fixed)
                 vocab, head = (fixed, 1), [fixed]
-        if not head or head[-1] in lx.GENERIC_HEADS or (
-            not nouns
-            and vocab is None
-            and not of_tail
-            and (head[-1] in self._attribute_words or head[-1] in self._colours)
-            and head[-1] not in lx.KNOWN_NOUNS
+        if (
+            not head
+            or head[-1] in lx.GENERIC_HEADS
+            or (
+                not nouns
+                and vocab is None
+                and not of_tail
+                and (head[-1] in self._attribute_words or head[-1] in self._colours)
+                and head[-1] not in lx.KNOWN_NOUNS
+            )
         ):
             only = ", ".join(a.phrase() for a in attrs) or text
             raise InputError(
@@ -426,7 +455,7 @@ class RuleBasedParser:
         out: dict[str, AttributeSpec] = {}
         for w, (kind, value) in self._attribute_words.items():
             if " " not in w and len(w) >= 5:
-                out[w] = AttributeSpec(kind=kind, value=value)  # type: ignore[arg-type]
+                out[w] = AttributeSpec(kind=kind, value=value)
         for w, value in self._colours.items():
             if " " not in w and len(w) >= 5 and w not in lx.AMBIGUOUS_COLOURS:
                 out[w] = AttributeSpec(kind="colour", value=value)
@@ -434,15 +463,27 @@ class RuleBasedParser:
 
     def _attribute_typo(self, word: str) -> AttributeSpec | None:
         """The attribute one typo from an unknown modifier ("blakc" → black), else ``None``."""
+        key = "attr:" + word
+        if key not in self._typo_memo:
+            self._typo_memo[key] = self._find_attribute_typo(word)
+        hit = self._typo_memo[key]
+        return hit if isinstance(hit, AttributeSpec) else None
+
+    def _find_attribute_typo(self, word: str) -> AttributeSpec | None:
         if len(word) < 5 or word in lx.KNOWN_NOUNS or word in self._category_phrases:
             return None
-        hits = {
-            spec for w, spec in self._attribute_typo_targets.items() if _one_edit(word, w)
-        }
+        hits = {spec for w, spec in self._attribute_typo_targets.items() if _one_edit(word, w)}
         return hits.pop() if len(hits) == 1 else None
 
     def _typo(self, word: str) -> str | None:
         """The vocabulary word one typo from an unknown head (``None`` for real nouns)."""
+        key = "head:" + word
+        if key not in self._typo_memo:
+            self._typo_memo[key] = self._find_typo(word)
+        hit = self._typo_memo[key]
+        return hit if isinstance(hit, str) else None
+
+    def _find_typo(self, word: str) -> str | None:
         if len(word) < 3 or word in lx.KNOWN_NOUNS:
             return None
         hits = {
@@ -495,9 +536,9 @@ class RuleBasedParser:
             text=p.text,
         )
 
-    def _relation(
-        self, rel: str, phrase: str, words: list[str], original: str
-    ) -> Relation:
+    def _relation(self, rel: str, phrase: str, words: list[str], original: str) -> Relation:
+        """The relation ``rel`` written ``phrase`` with the anchor phrase ``words``."""
+        anchors: tuple[Anchor, ...]
         if rel == "between":
             bare = self._strip_det(words)
             if "and" not in words and words[:2] in (["the", "two"], ["two"]) and bare:
@@ -553,7 +594,7 @@ class RuleBasedParser:
                 v = c[0]
         elif v in self._attribute_words and self._attribute_words[v][0] == kind:
             v = self._attribute_words[v][1]
-        return AttributeSpec(kind=kind, value=v)  # type: ignore[arg-type]
+        return AttributeSpec(kind=kind, value=v)
 
     def relation_kind(self, relation: str) -> str:
         """A relation word or canonical name as a canonical relation ("next to" → beside)."""
@@ -632,9 +673,7 @@ class RuleBasedParser:
 
         return _TIE_RE.sub(sub, text), rooms
 
-    def _find_room(
-        self, words: list[str], original: str
-    ) -> tuple[list[str], str | None]:
+    def _find_room(self, words: list[str], original: str) -> tuple[list[str], str | None]:
         """Split "... in the <room> ..." off ``words``: (the other words, room type)."""
         for idx in range(len(words) - 1, 0, -1):
             if words[idx] not in _ROOM_PREPS:
@@ -680,8 +719,7 @@ class RuleBasedParser:
         words = self._strip_lead(_clean(raw).split())
         if not words or " ".join(words) in self._lead_set:
             raise InputError(
-                f"no object in {instruction!r}; name one, e.g. "
-                f"{self.nearest_categories([], 5)}",
+                f"no object in {instruction!r}; name one, e.g. {self.nearest_categories([], 5)}",
                 field="instruction",
             )
         region: str | None = None

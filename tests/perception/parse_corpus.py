@@ -86,7 +86,7 @@ def parse_item(line: str, section: str) -> Item:
     category, matches = _name(cat)
     rooms = tuple(r.strip() for r in room.split("+")) if _none(room) else ()
     relations: list[tuple[str, tuple[ExpectedAnchor, ...]]] = []
-    for part in (rels.split(";") if _none(rels) else []):
+    for part in rels.split(";") if _none(rels) else []:
         rel, _, anchors = part.partition(":")
         relations.append((rel.strip(), tuple(_anchor(a) for a in anchors.split("+"))))
     return Item(
@@ -128,7 +128,11 @@ def mismatches(item: Item, goal: Goal) -> list[str]:
         (
             r.relation,
             tuple(
-                (a.category, frozenset((x.kind, x.value) for x in a.attributes), a.vocabulary_matches)
+                (
+                    a.category,
+                    frozenset((x.kind, x.value) for x in a.attributes),
+                    a.vocabulary_matches,
+                )
                 for a in r.anchors
             ),
         )
@@ -144,7 +148,9 @@ def mismatches(item: Item, goal: Goal) -> list[str]:
                 continue
             for (gcat, gattrs, gmatch), w in zip(ganchors, wanchors, strict=True):
                 if gcat != w.category or gattrs != w.attributes:
-                    out.append(f"anchor {gcat!r} {sorted(gattrs)} != {w.category!r} {sorted(w.attributes)}")
+                    out.append(
+                        f"anchor {gcat!r} {sorted(gattrs)} != {w.category!r} {sorted(w.attributes)}"
+                    )
                 if w.matches is not None and tuple(gmatch) != w.matches:
                     out.append(f"anchor matches {gmatch} != {w.matches}")
     return out

@@ -13,11 +13,11 @@ from typing import Any
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))  # the corpus helper and the legacy parser
-from legacy_parser import RuleBasedParser as LegacyParser  # noqa: E402
-from parse_corpus import LEVELS, Item, load_corpus, mismatches, score  # noqa: E402
+from legacy_parser import RuleBasedParser as LegacyParser
+from parse_corpus import LEVELS, Item, load_corpus, mismatches, score
 
-from sapnav_bt.core.errors import InputError  # noqa: E402
-from sapnav_bt.core.types import (  # noqa: E402
+from sapnav_bt.core.errors import InputError
+from sapnav_bt.core.types import (
     RELATION_KINDS,
     Anchor,
     AttributeSpec,
@@ -27,8 +27,8 @@ from sapnav_bt.core.types import (  # noqa: E402
     HouseRef,
     Relation,
 )
-from sapnav_bt.perception.openai import OpenAIConfig, OpenAIVLM  # noqa: E402
-from sapnav_bt.perception.parser import RuleBasedParser  # noqa: E402
+from sapnav_bt.perception.openai import OpenAIConfig, OpenAIVLM
+from sapnav_bt.perception.parser import RuleBasedParser
 
 P = RuleBasedParser()
 CORPUS = load_corpus()
@@ -137,12 +137,19 @@ def test_llm_parser_canonicalises_loose_answers(fake_server: Any, llm: OpenAIVLM
                     "anchors": [
                         {
                             "category": "beds",
-                            "attributes": [{"kind": "material", "value": "wooden", "relation": None}],
+                            "attributes": [
+                                {"kind": "material", "value": "wooden", "relation": None}
+                            ],
                         }
                     ],
                 },
-                {"relation": "between", "anchors": [{"category": "couch", "attributes": []},
-                                                    {"category": "TV", "attributes": []}]},
+                {
+                    "relation": "between",
+                    "anchors": [
+                        {"category": "couch", "attributes": []},
+                        {"category": "TV", "attributes": []},
+                    ],
+                },
             ],
         }
     )
@@ -154,17 +161,33 @@ def test_llm_parser_canonicalises_loose_answers(fake_server: Any, llm: OpenAIVLM
     assert anchor.attributes == (AttributeSpec(kind="material", value="wood"),)
     assert [a.category for a in g.relations[1].anchors] == ["sofa", "tv"]
     assert [(a.value, a.relation) for a in g.attributes[1:]] == [
-        ("bed", "at_foot_of"), ("sofa", "between"), ("tv", "between")
+        ("bed", "at_foot_of"),
+        ("sofa", "between"),
+        ("tv", "between"),
     ]
 
 
 def test_llm_parser_reasks_an_unreadable_anchor(fake_server: Any, llm: OpenAIVLM) -> None:
-    base = {"granularity": "instance", "category": "chair", "room_type": None,
-            "other_room_types": [], "region_description": None, "attributes": []}
-    fake_server.answer({**base, "relations": [
-        {"relation": "near", "anchors": [{"category": "the", "attributes": []}]}]})
-    fake_server.answer({**base, "relations": [
-        {"relation": "near", "anchors": [{"category": "bed", "attributes": []}]}]})
+    base = {
+        "granularity": "instance",
+        "category": "chair",
+        "room_type": None,
+        "other_room_types": [],
+        "region_description": None,
+        "attributes": [],
+    }
+    fake_server.answer(
+        {
+            **base,
+            "relations": [{"relation": "near", "anchors": [{"category": "the", "attributes": []}]}],
+        }
+    )
+    fake_server.answer(
+        {
+            **base,
+            "relations": [{"relation": "near", "anchors": [{"category": "bed", "attributes": []}]}],
+        }
+    )
     g = llm.parse("Find the chair near the bed")
     assert g.relations[0].anchors[0].category == "bed" and len(fake_server.requests) == 2
 
@@ -265,7 +288,9 @@ def test_unknown_head_nouns_are_kept_never_replaced_by_a_modifier(
 ) -> None:
     g = P.parse(f"Find {text}")
     assert (g.category, g.vocabulary_matches, g.granularity) == (
-        category, matches, Granularity.SCENE
+        category,
+        matches,
+        Granularity.SCENE,
     )
 
 
@@ -416,7 +441,11 @@ def test_llm_and_rule_parser_give_the_same_unknown_relation_error() -> None:
 def test_goal_dumps_leave_out_empty_new_fields() -> None:
     g = Goal(granularity=Granularity.ROOM, category="sofa", room_type="kitchen")
     assert set(json.loads(g.model_dump_json())) == {
-        "granularity", "category", "room_type", "region_description", "attributes"
+        "granularity",
+        "category",
+        "room_type",
+        "region_description",
+        "attributes",
     }
     full = P.parse("Find the cabinet at the foot of the bed in the Tie: bedroom & office")
     assert Goal.model_validate_json(full.model_dump_json()) == full
@@ -486,8 +515,11 @@ def test_the_dev_suite_itself_parses_exactly_as_before() -> None:
     cfg = suite.config()
     for seed in suite.house_seeds[:3]:
         eps = generate_episodes(
-            generate_house(seed), suite.per_level, seed=suite.house_episode_seed(seed),
-            house_ref=HouseRef(seed=seed), config=cfg,
+            generate_house(seed),
+            suite.per_level,
+            seed=suite.house_episode_seed(seed),
+            house_ref=HouseRef(seed=seed),
+            config=cfg,
         )
         for e in eps:
             _same_for_the_agent(legacy.parse(e.instruction), P.parse(e.instruction))
@@ -509,7 +541,11 @@ def test_out_of_vocabulary_target_in_the_simulator_is_a_clear_error() -> None:
     env = SimEnv(cfg, house_loader=lambda _r: house)
     (ep,) = generate_episodes(house, 1, seed=7, config=cfg, levels=(Granularity.SCENE,))
     agent = NavAgent(
-        "sapnav", make_sim_suite("perfect"), env.intrinsics, cfg, env.camera_height,
+        "sapnav",
+        make_sim_suite("perfect"),
+        env.intrinsics,
+        cfg,
+        env.camera_height,
         env.depth_range,
     )
     ep = ep.model_copy(update={"instruction": "Find the bath vanity", "max_steps": 5})

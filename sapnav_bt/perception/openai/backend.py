@@ -221,8 +221,8 @@ class _ParseReply(_Reply):
                 )
             if room not in rooms:
                 rooms.append(room)
-        region = (self.region_description or "").strip()
-        region = " ".join(parser.strip_notes(region)[0].lower().split()) or None
+        raw_region = (self.region_description or "").strip()
+        region = " ".join(parser.strip_notes(raw_region)[0].lower().split()) or None
         return Goal(
             granularity=self.granularity,
             category=target.category,
