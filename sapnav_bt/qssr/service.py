@@ -607,4 +607,12 @@ class QSSR:
             return self.query.check_region(
                 fp, room_type, goal.region_description, perception, candidate_id=candidate_id
             )
-        return self.query.check_room(fp, room_type, candidate_id=candidate_id)
+        verdict = self.query.check_room(fp, room_type, candidate_id=candidate_id)
+        # a LangMap "Tie: A & B" area (room_type A, other_room_types B) counts as either room
+        for other in goal.other_room_types:
+            if verdict.ok is not False:
+                break
+            alt = self.query.check_room(fp, other, candidate_id=candidate_id)
+            if alt.ok is not False:
+                verdict = alt
+        return verdict

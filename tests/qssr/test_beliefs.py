@@ -130,3 +130,31 @@ def test_go_to_candidate_room_ends_inside_the_candidates_room() -> None:
     ) as h:
         h.tick()
     assert world.step_calls[-1].goals == ((1.0, 0.0), (2.5, 0.0))
+
+
+def test_a_two_room_area_goal_accepts_either_room_type() -> None:
+    """LangMap's "Tie: kitchen & living room": a candidate in a living room satisfies it."""
+    k = Intrinsics(width=64, height=48)
+    world = WorldModel(CFG, k, 0.88, (0.5, 5.0), Pose(x=0.0, y=0.0, yaw=0.0))
+    q = QSSR(CFG, world, k, 0.88, 5.0)
+    asked: list[str] = []
+
+    def check_room(fp: Any, room_type: str, *, candidate_id: Any = None) -> QueryVerdict:
+        asked.append(room_type)
+        ok = room_type == "living room"
+        return QueryVerdict(ok, f"room type 'living room' vs {room_type!r}", 3)
+
+    q.query.check_room = check_room  # type: ignore[method-assign]
+    tie = Goal(
+        granularity=Granularity.ROOM,
+        category="sofa",
+        room_type="kitchen",
+        other_room_types=("living room",),
+    )
+    rows = cols = np.array([1])
+    assert q.check(tie, 7, rows, cols, FakePerception()).ok is True
+    assert asked == ["kitchen", "living room"]
+    asked.clear()
+    plain = Goal(granularity=Granularity.ROOM, category="sofa", room_type="kitchen")
+    assert q.check(plain, 8, rows, cols, FakePerception()).ok is False
+    assert asked == ["kitchen"]
