@@ -18,7 +18,9 @@ from .errors import (
 )
 from .grid import GridSpec
 from .types import (
+    RELATION_KINDS,
     Action,
+    Anchor,
     AttributeSpec,
     Episode,
     EpisodeResult,
@@ -28,13 +30,16 @@ from .types import (
     Intrinsics,
     Observation,
     Pose,
+    Relation,
     StepRecord,
     validate_images,
     wrap_angle,
 )
 
 __all__ = [
+    "RELATION_KINDS",
     "Action",
+    "Anchor",
     "AttributeSpec",
     "ConfigError",
     "Episode",
@@ -54,6 +59,7 @@ __all__ = [
     "PerceptionError",
     "PlanningError",
     "Pose",
+    "Relation",
     "SapNavError",
     "SimulationError",
     "StepRecord",

@@ -552,3 +552,20 @@ def test_out_of_vocabulary_target_in_the_simulator_is_a_clear_error() -> None:
     r = run_episode(env, agent, ep)
     assert r.failure_cause == "error"
     assert r.error is not None and "unknown category 'bath vanity'" in r.error
+
+
+@pytest.mark.parametrize("description", ["concise", "detailed"])
+def test_langmap_fixture_instructions_parse_to_the_files_goals(description: str) -> None:
+    """LangMap's own instructions (the loader's fixture files): the parsed level and target
+    are the annotation's, and a tie room gives both rooms."""
+    from sapnav_bt.eval.datasets.langmap import load_langmap
+
+    eps = load_langmap(ROOT / "tests/fixtures/langmap/annotations", description=description)
+    assert eps
+    for e in eps:
+        g = P.parse(e.instruction)
+        assert (g.granularity, g.category) == (e.goal.granularity, e.goal.category.lower())
+        if e.goal.room_type and e.goal.room_type.lower().startswith("tie:"):
+            assert len(g.room_types) == 2
+        elif e.goal.room_type:
+            assert g.room_types == (e.goal.room_type.lower(),)
