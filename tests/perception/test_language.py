@@ -569,3 +569,14 @@ def test_langmap_fixture_instructions_parse_to_the_files_goals(description: str)
             assert len(g.room_types) == 2
         elif e.goal.room_type:
             assert g.room_types == (e.goal.room_type.lower(),)
+
+
+def test_simulated_verifier_names_an_attribute_kind_it_does_not_model() -> None:
+    """A "striped" goal in the embedded world: a clear error, not a KeyError."""
+    from sapnav_bt.perception.sim import SimTargetVerifier
+
+    goal = P.parse("Find the striped pillow")
+    assert goal.attributes[0].kind == "pattern"
+    msg = r"models colour, size, shape, material, relation attributes, not 'pattern'"
+    with pytest.raises(InputError, match=msg):
+        SimTargetVerifier()._p_right("pattern", 0.5)
