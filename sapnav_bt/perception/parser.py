@@ -54,6 +54,9 @@ _PLURAL_ONLY = frozenset(
 """Plural heads kept as written when they are the whole category word ("clothes"); the
 vocabulary lookup still tries their singular."""
 
+_MEMO_LIMIT = 50_000
+"""Entries per memo table of a parser (room and typo look-ups); a full table starts afresh."""
+
 _ROOM_PREPS = frozenset({"in", "inside", "within"})
 _REGION_SEPS = ("that has", "that have", "which has", "which have", "with", "where there is")
 _TIE_RE = re.compile(
@@ -252,8 +255,9 @@ class RuleBasedParser:
         if phrase in self._room_memo:
             return self._room_memo[phrase]
         found = self._room_type(phrase)
-        if len(self._room_memo) < 100_000:
-            self._room_memo[phrase] = found
+        if len(self._room_memo) >= _MEMO_LIMIT:
+            self._room_memo.clear()
+        self._room_memo[phrase] = found
         return found
 
     def _room_type(self, phrase: str) -> str | None:
@@ -328,9 +332,8 @@ class RuleBasedParser:
             nxt = i + used
             # "gold-framed", "white-sheeted", "glass-topped": the attribute with its text
             if (
-                nxt < len(words) - 0
+                nxt < len(words)
                 and spec.kind in ("colour", "material")
-                and nxt < len(words)
                 and words[nxt].endswith("ed")
                 and words[nxt] not in self._colours
                 and (words[nxt] not in table or table[words[nxt]][0] == "state")
@@ -465,6 +468,8 @@ class RuleBasedParser:
         """The attribute one typo from an unknown modifier ("blakc" → black), else ``None``."""
         key = "attr:" + word
         if key not in self._typo_memo:
+            if len(self._typo_memo) >= _MEMO_LIMIT:
+                self._typo_memo.clear()
             self._typo_memo[key] = self._find_attribute_typo(word)
         hit = self._typo_memo[key]
         return hit if isinstance(hit, AttributeSpec) else None
@@ -479,6 +484,8 @@ class RuleBasedParser:
         """The vocabulary word one typo from an unknown head (``None`` for real nouns)."""
         key = "head:" + word
         if key not in self._typo_memo:
+            if len(self._typo_memo) >= _MEMO_LIMIT:
+                self._typo_memo.clear()
             self._typo_memo[key] = self._find_typo(word)
         hit = self._typo_memo[key]
         return hit if isinstance(hit, str) else None

@@ -1,7 +1,6 @@
 """The rule-based parser as it was before issue 14 (test-only reference: the new parser must give
 the same goals on every instruction the episode generator writes).
 
-
 It reads LangMap's four templates —
 
 * scene: "Find the {category}"
