@@ -322,6 +322,9 @@ class RuleBasedParser:
                 elif words[i] in table:
                     kind, value = table[words[i]]
                     spec, used = AttributeSpec(kind=kind, value=value), 1
+            if spec is None and words[i] in ("and", "or") and attrs and i + 1 < len(words):
+                i += 1  # "red and white", "black or grey"
+                continue
             if spec is None:
                 fixed = self._attribute_typo(words[i])
                 if fixed is None:

@@ -411,6 +411,8 @@ instance:
 - "Find the bed with a teal blanket || instance | bed | - | - | - | with:blanket(colour=teal)"
 - "Find the table with a vase of flowers || instance | table~ | - | - | - | with:vase of flowers~vase"
 - "Find the sink with a mirror above it || instance | sink | - | - | - | with:mirror"
+- "Find the red and white striped towel || instance | towel | - | - | colour=red,colour=white,pattern=striped | -"
+- "Find the black and white picture || instance | picture | - | - | colour=black,colour=white | -"
 # Held out: written after the parser was frozen, measured once before any fix (see
 # docs/language.md for both figures); never tuned on.
 held_out:
