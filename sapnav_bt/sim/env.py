@@ -21,7 +21,7 @@ import logging
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -32,6 +32,9 @@ from ..core.types import Action, Episode, HouseRef, Intrinsics, Observation, Pos
 from .house import House, load_house
 from .navgrid import DistanceField, NavGrid
 from .raster import WorldRaster, rasterize_cached
+
+if TYPE_CHECKING:
+    from .render import FrameStats
 
 logger = logging.getLogger(__name__)
 
@@ -53,6 +56,9 @@ class SimPrivileged:
     instance: npt.NDArray[np.int32]
     true_pose: Pose
     episode: Episode
+    stats: FrameStats | None = None
+    """Per-instance pixel counts and boxes of ``instance`` from the renderer, or ``None``
+    (a stand-in renderer): simulated perception then scans the image itself."""
 
 
 def default_house_loader(ref: HouseRef) -> House:
@@ -361,5 +367,6 @@ class SimEnv:
                 instance=instance,
                 true_pose=pose,
                 episode=self._episode,
+                stats=getattr(out, "stats", None),
             ),
         )

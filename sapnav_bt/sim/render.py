@@ -88,6 +88,26 @@ class _Keys:
     inst: I32
     colour: I64
     n_keys: int
+    rows: I64
+    cols: I64
+
+
+@dataclass(frozen=True)
+class FrameStats:
+    """Per-instance pixel statistics of one rendered frame, exact and computed from the runs.
+
+    ``pixels[i]`` is the number of pixels whose instance id is ``i`` (length: the raster's
+    instance count, or more when a sentinel id is larger), ``boxes[i]`` the bounding box
+    ``(x0, y0, x1, y1)`` (exclusive ends) of those pixels (all zeros where ``pixels[i] == 0``)
+    and ``floor_row`` the first image row holding a floor pixel (the height when none).
+    Equal to a full-image ``np.bincount`` / mask scan of ``RenderOutput.instance``, but read
+    off the few vertical runs of the key table instead of every pixel, so that simulated
+    perception does not pay a full-image pass per new frame.
+    """
+
+    pixels: I64
+    boxes: I64
+    floor_row: int
 
 
 @dataclass(frozen=True)
@@ -96,13 +116,15 @@ class RenderOutput:
 
     ``rgb`` uint8 H×W×3; ``depth`` float32 H×W metric z-depth clipped to the camera's
     ``[min_depth, max_depth]``; ``depth_raw`` the unclipped z-depth (``inf`` where nothing was
-    hit); ``instance`` int32 H×W raster instance ids (1 floor, 2 ceiling, 0 nothing).
+    hit); ``instance`` int32 H×W raster instance ids (1 floor, 2 ceiling, 0 nothing);
+    ``stats`` the per-instance pixel counts and boxes of ``instance`` (see :class:`FrameStats`).
     """
 
     rgb: U8
     depth: F32
     depth_raw: F32
     instance: I32
+    stats: FrameStats | None = None
 
 
 class Renderer:
@@ -373,7 +395,73 @@ class Renderer:
         depth_clipped = np.clip(depth, self.camera.min_depth, self.camera.max_depth).astype(
             np.float32, copy=False
         )
-        return RenderOutput(rgb=rgb, depth=depth_clipped, depth_raw=depth, instance=inst)
+        stats = self._frame_stats(keys)
+        return RenderOutput(
+            rgb=rgb, depth=depth_clipped, depth_raw=depth, instance=inst, stats=stats
+        )
+
+    def _frame_stats(self, keys: _Keys) -> FrameStats:
+        """Pixel counts, boxes and first floor row per instance, from the key table's runs.
+
+        Down each column the key table is non-increasing (a running minimum), so it is a few
+        vertical runs.  Every candidate start (a scattered part, or a sentinel's first row)
+        that still holds its own key after the running minimum starts a run; the run ends
+        where the column's next run starts.  Counting run lengths per instance is exact and
+        touches a few thousand runs instead of every pixel.
+        """
+        H, W = self.height, self.width
+        table = keys.table  # (H, W) view of the scratch table
+        flat = table.reshape(-1)
+        inside = keys.rows < H
+        r = keys.rows[inside]
+        u = keys.cols[inside]
+        k = np.flatnonzero(inside)
+        live = flat[r * W + u] == k
+        r, u, k = r[live], u[live], k[live]
+        # sentinels: "ceiling" from row 0, "nothing" from _row_nothing, floor from _row_floor
+        n_parts = keys.n_keys - 3
+        starts = [(0, n_parts + 2), (self._row_nothing, n_parts + 1), (self._row_floor, n_parts)]
+        sr: list[I64] = [r]
+        su: list[I64] = [u]
+        sk: list[I64] = [k]
+        for row0, key in starts:
+            if row0 < H:
+                hold = np.flatnonzero(table[row0] == key)
+                sr.append(np.full(hold.size, row0, dtype=np.int64))
+                su.append(hold.astype(np.int64))
+                sk.append(np.full(hold.size, key, dtype=np.int64))
+        rr = np.concatenate(sr)
+        uu = np.concatenate(su)
+        kk = np.concatenate(sk)
+        order = np.argsort(uu * (H + 1) + rr, kind="stable")
+        rr, uu, kk = rr[order], uu[order], kk[order]
+        end = np.empty_like(rr)
+        end[:-1] = rr[1:]
+        end[-1] = H
+        last = np.ones(rr.size, dtype=bool)
+        last[:-1] = uu[1:] != uu[:-1]
+        end[last] = H
+        length = end - rr
+        ids = keys.inst[kk].astype(np.int64)
+        n = max(int(self.raster.instance_colours.shape[0]), int(ids.max()) + 1)
+        pixels = np.bincount(ids, weights=length, minlength=n).astype(np.int64)
+        boxes = np.zeros((n, 4), dtype=np.int64)
+        big = np.iinfo(np.int64).max
+        x0 = np.full(n, big, dtype=np.int64)
+        y0 = np.full(n, big, dtype=np.int64)
+        x1 = np.zeros(n, dtype=np.int64)
+        y1 = np.zeros(n, dtype=np.int64)
+        np.minimum.at(x0, ids, uu)
+        np.minimum.at(y0, ids, rr)
+        np.maximum.at(x1, ids, uu + 1)
+        np.maximum.at(y1, ids, end)
+        seen = pixels > 0
+        boxes[seen, 0] = x0[seen]
+        boxes[seen, 1] = y0[seen]
+        boxes[seen, 2] = x1[seen]
+        boxes[seen, 3] = y1[seen]
+        floor_row = int(boxes[FLOOR_ID, 1]) if n > FLOOR_ID and seen[FLOOR_ID] else H
+        return FrameStats(pixels=pixels, boxes=boxes, floor_row=floor_row)
 
     def _step_keys(
         self,
@@ -490,6 +578,8 @@ class Renderer:
             inst=np.concatenate([inst.ravel(), np.array([FLOOR_ID, 0, CEILING_ID], np.int32)]),
             colour=np.concatenate([colour.ravel(), np.array(sentinel_c, dtype=np.int64)]),
             n_keys=n_keys,
+            rows=rows.ravel(),
+            cols=np.repeat(us, P),
         )
 
     def _room_at(self, x: float, y: float) -> int:

@@ -245,7 +245,9 @@ class World:
 
     def observe(self, pose: Pose, seed: int = 0, step: int = 0) -> Observation:
         out = self.frame(pose)
-        priv = SimPrivileged(self.house, self.raster, out.instance, pose, episode(seed))
+        priv = SimPrivileged(
+            self.house, self.raster, out.instance, pose, episode(seed), stats=out.stats
+        )
         return Observation(rgb=out.rgb, depth=out.depth, pose=pose, step=step, privileged=priv)
 
     def draws(self, pose: Pose, n: int = DRAWS) -> list[Observation]:

@@ -345,7 +345,6 @@ class ViewEvidence:
     instance: npt.NDArray[np.int32]
     iids: I64
     pixels: F64
-    mean_depth: F64
     distance: F64
     border: B
     full_pixels: F64
@@ -357,7 +356,27 @@ class ViewEvidence:
     floor_type: I64
     floor_pixels: float
     floor_samples: I64 = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    depth: npt.NDArray[np.float32] | None = None
     _boxes: dict[int, tuple[int, int, int, int]] = field(default_factory=dict)
+    _mean_depth: F64 | None = None
+
+    @property
+    def mean_depth(self) -> F64:
+        """Mean depth of each visible instance, aligned with ``iids`` (0 without depth).
+
+        Computed on first use from a 2-pixel-strided subsample (a quarter of the cost, same
+        statistic): no simulated answer reads it today, so a new frame does not pay for it.
+        """
+        if self._mean_depth is None:
+            if self.depth is None:
+                self._mean_depth = np.zeros(self.iids.size, dtype=np.float64)
+            else:
+                n = max(self.world.n_ids, int(self.instance.max()) + 1)
+                sub = self.instance[::2, ::2].ravel()
+                sub_n = np.bincount(sub, minlength=n).astype(np.float64)
+                dsum = np.bincount(sub, weights=self.depth[::2, ::2].ravel(), minlength=n)
+                self._mean_depth = dsum[self.iids] / np.maximum(sub_n[self.iids], 1.0)
+        return self._mean_depth
 
     def room_pixels(self) -> F64:
         """Pixels of each room in the view: its objects' and doors' pixels plus its floor's
@@ -426,18 +445,31 @@ def compute_evidence(
     inst = np.asarray(priv.instance)
     depth = observation.depth
     H, W = inst.shape
-    flat = inst.ravel()
-    n = max(world.n_ids, int(flat.max()) + 1)
-    counts = np.bincount(flat, minlength=n).astype(np.float64)
-    # mean depth from a 2-pixel-strided subsample (a quarter of the cost, same statistic)
-    sub = inst[::2, ::2].ravel()
-    sub_n = np.bincount(sub, minlength=n).astype(np.float64)
-    dsum = np.bincount(sub, weights=depth[::2, ::2].ravel(), minlength=n)
+    stats = priv.stats
+    boxes: dict[int, tuple[int, int, int, int]] = {}
+    if stats is not None:
+        # the renderer's exact per-instance counts: no full-image pass here
+        n_stat = int(stats.pixels.size)
+        top_id = int(np.flatnonzero(stats.pixels)[-1])
+        n = max(world.n_ids, top_id + 1)
+        counts = np.zeros(n, dtype=np.float64)
+        m = min(n, n_stat)
+        counts[:m] = stats.pixels[:m]
+        floor_row = stats.floor_row
+    else:
+        flat = inst.ravel()
+        n = max(world.n_ids, int(flat.max()) + 1)
+        counts = np.bincount(flat, minlength=n).astype(np.float64)
+        floor_row = 0
     border_ids = np.concatenate([inst[0], inst[-1], inst[:, 0], inst[:, -1]])
     border = np.bincount(border_ids, minlength=n) > 0
     detectable = np.zeros(n, dtype=bool)
     detectable[: world.n_ids] = world.detectable
     iids = np.flatnonzero((counts > 0) & detectable).astype(np.int64)
+    if stats is not None:
+        for i in iids.tolist():
+            x0, y0, x1, y1 = stats.boxes[i].tolist()
+            boxes[i] = (x0, y0, x1, y1)
 
     pose = priv.true_pose
     fx = (W / 2.0) / math.tan(math.radians(params.hfov_deg) / 2.0)
@@ -460,14 +492,16 @@ def compute_evidence(
 
     # floor: back-project a strided subset of floor pixels with depth
     s = params.floor_stride
-    sub_inst = inst[::s, ::s]
-    sub_depth = depth[::s, ::s]
+    # no floor pixel lies above ``floor_row``: skip those sample rows (same samples, in order)
+    r0 = -(-floor_row // s)
+    sub_inst = inst[r0 * s :: s, ::s]
+    sub_depth = depth[r0 * s :: s, ::s]
     fv, fu = np.nonzero(
         (sub_inst == FLOOR_ID) & (sub_depth > 0) & (sub_depth < params.max_floor_depth)
     )
     z = sub_depth[fv, fu].astype(np.float64)
     u = fu.astype(np.int64) * s
-    v = fv.astype(np.int64) * s
+    v = (fv.astype(np.int64) + r0) * s
     left = ((W - 1) / 2.0 - u) / fx * z
     c, sn = math.cos(pose.yaw), math.sin(pose.yaw)
     wx = pose.x + z * c - left * sn
@@ -486,7 +520,6 @@ def compute_evidence(
         instance=inst,
         iids=iids,
         pixels=pix,
-        mean_depth=dsum[iids] / np.maximum(sub_n[iids], 1.0),
         distance=dist,
         border=border[iids],
         full_pixels=full,
@@ -498,6 +531,8 @@ def compute_evidence(
         floor_type=ftype,
         floor_pixels=float(counts[FLOOR_ID]),
         floor_samples=cells.astype(np.int64),
+        depth=depth,
+        _boxes=boxes,
     )
 
 
