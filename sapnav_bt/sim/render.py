@@ -100,14 +100,21 @@ class FrameStats:
     instance count, or more when a sentinel id is larger), ``boxes[i]`` the bounding box
     ``(x0, y0, x1, y1)`` (exclusive ends) of those pixels (all zeros where ``pixels[i] == 0``)
     and ``floor_row`` the first image row holding a floor pixel (the height when none).
-    Equal to a full-image ``np.bincount`` / mask scan of ``RenderOutput.instance``, but read
-    off the few vertical runs of the key table instead of every pixel, so that simulated
-    perception does not pay a full-image pass per new frame.
+    ``run_u``, ``run_r0``, ``run_r1`` and ``run_id`` are the vertical runs themselves: in
+    column ``run_u[k]``, rows ``run_r0[k] .. run_r1[k] - 1`` show instance ``run_id[k]``
+    (runs tile the image exactly, sorted by column then row).  Equal to a full-image
+    ``np.bincount`` / mask scan of ``RenderOutput.instance``, but read off the few vertical
+    runs of the key table instead of every pixel, so that simulated perception does not pay a
+    full-image pass per new frame.
     """
 
     pixels: I64
     boxes: I64
     floor_row: int
+    run_u: I64
+    run_r0: I64
+    run_r1: I64
+    run_id: I64
 
 
 @dataclass(frozen=True)
@@ -461,7 +468,15 @@ class Renderer:
         boxes[seen, 2] = x1[seen]
         boxes[seen, 3] = y1[seen]
         floor_row = int(boxes[FLOOR_ID, 1]) if n > FLOOR_ID and seen[FLOOR_ID] else H
-        return FrameStats(pixels=pixels, boxes=boxes, floor_row=floor_row)
+        return FrameStats(
+            pixels=pixels,
+            boxes=boxes,
+            floor_row=floor_row,
+            run_u=uu,
+            run_r0=rr,
+            run_r1=end,
+            run_id=ids,
+        )
 
     def _step_keys(
         self,

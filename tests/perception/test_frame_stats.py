@@ -79,7 +79,7 @@ def test_evidence_from_stats_equals_the_scan(frames: list[Observation]) -> None:
         priv = dataclasses.replace(obs.privileged, stats=None)
         slow = compute_evidence(dataclasses.replace(obs, privileged=priv), worlds=worlds)
         for f in dataclasses.fields(fast):
-            if f.name in ("world", "_boxes", "_mean_depth"):
+            if f.name in ("world", "stats", "_boxes", "_mean_depth"):
                 continue
             a, b = getattr(fast, f.name), getattr(slow, f.name)
             if isinstance(a, np.ndarray):
@@ -90,3 +90,29 @@ def test_evidence_from_stats_equals_the_scan(frames: list[Observation]) -> None:
         np.testing.assert_array_equal(fast.mean_depth, slow.mean_depth)
         for iid in fast.iids.tolist():
             assert fast.box(iid) == slow.box(iid)
+
+
+def test_scene_logits_from_runs_equal_the_scan(frames: list[Observation]) -> None:
+    from sapnav_bt.perception.sim import EvidenceCache, SimSceneEncoder
+
+    fast_enc = SimSceneEncoder(cache=EvidenceCache())
+    slow_enc = SimSceneEncoder(cache=EvidenceCache())
+    for obs in frames:
+        priv = dataclasses.replace(obs.privileged, stats=None)
+        slow = slow_enc.clean_logits(dataclasses.replace(obs, privileged=priv))
+        fast = fast_enc.clean_logits(obs)
+        assert fast.dtype == slow.dtype
+        np.testing.assert_array_equal(fast, slow)
+
+
+def test_image_text_scores_unchanged(frames: list[Observation]) -> None:
+    from sapnav_bt.perception.sim import EvidenceCache, SimImageTextScorer
+
+    fast_its = SimImageTextScorer(cache=EvidenceCache())
+    slow_its = SimImageTextScorer(cache=EvidenceCache())
+    texts = ("the bed", "a chair in the kitchen", "kitchen island", "the lamp in the bedroom")
+    for obs in frames:
+        priv = dataclasses.replace(obs.privileged, stats=None)
+        slow_obs = dataclasses.replace(obs, privileged=priv)
+        for t in texts:
+            assert fast_its.clean_score(obs, t) == slow_its.clean_score(slow_obs, t)

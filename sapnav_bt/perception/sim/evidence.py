@@ -19,7 +19,7 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -31,6 +31,9 @@ from ...core.vocabulary import Vocabulary, load_vocabulary
 from ...sim.env import SimPrivileged
 from ...sim.raster import FLOOR_ID, WorldRaster
 from .config import EvidenceParams
+
+if TYPE_CHECKING:
+    from ...sim.render import FrameStats
 
 F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
@@ -357,6 +360,7 @@ class ViewEvidence:
     floor_pixels: float
     floor_samples: I64 = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     depth: npt.NDArray[np.float32] | None = None
+    stats: FrameStats | None = None
     _boxes: dict[int, tuple[int, int, int, int]] = field(default_factory=dict)
     _mean_depth: F64 | None = None
 
@@ -532,6 +536,7 @@ def compute_evidence(
         floor_pixels=float(counts[FLOOR_ID]),
         floor_samples=cells.astype(np.int64),
         depth=depth,
+        stats=stats,
         _boxes=boxes,
     )
 

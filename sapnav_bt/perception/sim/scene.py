@@ -12,6 +12,8 @@ category occurs) and whether the floor in view has the text's room type.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import numpy.typing as npt
 
@@ -22,7 +24,33 @@ from .config import SimPerceptionConfig, falloff, rise
 from .evidence import EvidenceCache, answer_rng, load_room_evidence
 from .vlm import find_category, find_room_type
 
+if TYPE_CHECKING:
+    from ...sim.render import FrameStats
+
 F64 = npt.NDArray[np.float64]
+I64 = npt.NDArray[np.int64]
+
+
+def _patch_table(stats: FrameStats, pr: I64, W: int, R: int, C: int, n_world: int) -> I64:
+    """Pixels of each instance per patch, ``(R * C, n_ids)``, from the frame's vertical runs.
+
+    Equal to ``np.bincount(patch * n_ids + instance)`` over every pixel (integer counts), but
+    each run is split over the ``R`` row bands instead of visiting its pixels.  ``pr`` is the
+    row band of each image row.
+    """
+    n_ids = max(n_world, int(np.flatnonzero(stats.pixels)[-1]) + 1)
+    H = int(pr.size)
+    band0 = np.searchsorted(pr, np.arange(R, dtype=np.int64), side="left").astype(np.int64)
+    band1 = np.append(band0[1:], H)
+    over = np.minimum(stats.run_r1[:, None], band1[None, :]) - np.maximum(
+        stats.run_r0[:, None], band0[None, :]
+    )
+    np.maximum(over, 0, out=over)
+    pc = stats.run_u * C // W
+    key = (np.arange(R, dtype=np.int64)[None, :] * C + pc[:, None]) * n_ids
+    key += stats.run_id[:, None]
+    counts = np.bincount(key.ravel(), weights=over.ravel(), minlength=R * C * n_ids)
+    return counts.astype(np.int64).reshape(R * C, n_ids)
 
 
 class SimSceneEncoder:
@@ -44,11 +72,17 @@ class SimSceneEncoder:
         n_t = world.n_types
         # objects: pixels of each instance per patch, times indicativeness
         pr = (np.arange(H) * R // H).astype(np.int64)
-        pc = (np.arange(W) * C // W).astype(np.int64)
-        patch = (pr[:, None] * C + pc[None, :]).ravel()
-        inst = ev.instance.ravel().astype(np.int64)
-        n_ids = max(world.n_ids, int(inst.max()) + 1)
-        table = np.bincount(patch * n_ids + inst, minlength=R * C * n_ids).reshape(R * C, n_ids)
+        stats = ev.stats
+        if stats is not None:
+            table = _patch_table(stats, pr, W, R, C, world.n_ids)
+        else:
+            pc = (np.arange(W) * C // W).astype(np.int64)
+            patch = (pr[:, None] * C + pc[None, :]).ravel()
+            inst = ev.instance.ravel().astype(np.int64)
+            n_ids = max(world.n_ids, int(inst.max()) + 1)
+            table = np.bincount(patch * n_ids + inst, minlength=R * C * n_ids)
+            table = table.reshape(R * C, n_ids)
+        n_ids = table.shape[1]
         ind = np.zeros((n_ids, n_t), dtype=np.float64)
         ind[: world.n_ids] = world.indicative
         patch_px = (H / R) * (W / C)
@@ -93,7 +127,8 @@ class SimImageTextScorer:
         ok = ev.pixels >= min_px
         target_e = 0.0
         if hit is not None:
-            for i in np.flatnonzero(ok).tolist():
+            same = world.cat_index[ev.iids] == world.categories.index(hit[0])
+            for i in np.flatnonzero(ok & same).tolist():
                 if ev.category(i) == hit[0]:
                     e = falloff(float(ev.distance[i]), p.dist_mid, p.dist_scale) * rise(
                         float(ev.visible_fraction[i]), p.vis_mid, p.vis_scale

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from functools import cache
+from functools import cache, lru_cache
 
 import numpy as np
 import numpy.typing as npt
@@ -89,13 +89,19 @@ def _longest_match(
     return None
 
 
+@lru_cache(maxsize=4096)
 def find_category(text: str) -> tuple[str, int, int] | None:
-    """The category named in ``text`` (longest match, synonyms allowed) and its word span."""
+    """The category named in ``text`` (longest match, synonyms allowed) and its word span.
+
+    Memoised: the same few texts are scored every step, and the answer (an immutable tuple)
+    depends only on the text and the package vocabulary.
+    """
     return _longest_match(_words(text), _category_phrases())
 
 
+@lru_cache(maxsize=4096)
 def find_room_type(text: str) -> str | None:
-    """The room type named in ``text``, if any."""
+    """The room type named in ``text``, if any (memoised like :func:`find_category`)."""
     words = _words(text)
     cat = find_category(text)
     if cat is not None:  # "kitchen island" names a category, not the kitchen
