@@ -62,6 +62,27 @@ _NBRS: tuple[tuple[int, int, float], ...] = (
 )
 
 
+_UNIT_SAMPLES: dict[int, F64Array] = {}
+
+
+def _unit_samples(k: int) -> F64Array:
+    """``np.linspace(0.0, 1.0, k)`` (``k >= 2``), bit for bit, cached per ``k`` (read-only).
+
+    ``_visible`` runs ~20 times per plan and ``linspace``'s Python-level set-up was a quarter
+    of its cost; this is the same arithmetic (``arange(k) * (1 / (k - 1))``, last sample set
+    to exactly 1).
+    """
+    t = _UNIT_SAMPLES.get(k)
+    if t is None:
+        t = np.arange(k, dtype=np.float64)
+        t *= 1.0 / (k - 1)
+        t[-1] = 1.0
+        t.flags.writeable = False
+        if len(_UNIT_SAMPLES) < 4096:
+            _UNIT_SAMPLES[k] = t
+    return t
+
+
 @dataclass(frozen=True)
 class Path:
     """A planned path.
@@ -714,16 +735,21 @@ class Planner:
         length = math.hypot(x1 - x0, y1 - y0)
         res = spec.resolution
         k = max(math.ceil(length / (0.5 * res)), 1) + 1
-        t = np.linspace(0.0, 1.0, k)
+        t = _unit_samples(k)
         xs = x0 + t * (x1 - x0)
         ys = y0 + t * (y1 - y0)
         cols = np.floor((xs - spec.origin_x) / res).astype(np.int64) - fld.c0
         rows = np.floor((ys - spec.origin_y) / res).astype(np.int64) - fld.r0
         h, w = fld.slowness.shape
-        if rows.min() < 0 or cols.min() < 0 or rows.max() >= h or cols.max() >= w:
+        # samples are monotone along the segment (every rounding step is), so the extreme
+        # rows and columns are those of the end samples
+        ra, rb, ca, cb = int(rows[0]), int(rows[-1]), int(cols[0]), int(cols[-1])
+        if min(ra, rb) < 0 or min(ca, cb) < 0 or max(ra, rb) >= h or max(ca, cb) >= w:
             return False
         slow = fld.slowness[rows, cols]
-        if not np.isfinite(slow).all():
+        mean = float(slow.mean())
+        # a finite mean implies finite samples; only a non-finite one needs the full test
+        if not math.isfinite(mean) and not np.isfinite(slow).all():
             return False
         # samples are < 1 cell apart, so a diagonal jump between consecutive sample cells
         # crosses one of the two cells beside the corner: require both (conservative cover)
@@ -733,7 +759,7 @@ class Planner:
             side_b = fld.slowness[rows[:-1][diag], cols[1:][diag]]
             if not (np.isfinite(side_a).all() and np.isfinite(side_b).all()):
                 return False
-        seg_cost = length * float(slow.mean())
+        seg_cost = length * mean
         return bool(seg_cost <= float(cum[j] - cum[i]) * (1.0 + 1e-3) + 1e-9)
 
     # -- helpers -------------------------------------------------------------------------
