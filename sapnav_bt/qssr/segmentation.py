@@ -121,12 +121,14 @@ def _grow(labels: I32, allowed: BoolArray, iterations: int) -> I32:
     only happens at a cut or a watershed line.
     """
     lab = labels.astype(np.float32)
+    empty = np.empty(lab.shape, dtype=bool)
     for _ in range(iterations):
-        empty = (lab <= 0) & allowed
+        np.less_equal(lab, 0, out=empty)
+        empty &= allowed
         if not empty.any():
             break
         dil = cv2.dilate(lab, _CROSS)
-        lab[empty] = dil[empty]
+        np.copyto(lab, dil, where=empty)  # == lab[empty] = dil[empty], without the gathers
     return lab.astype(np.int32)
 
 
