@@ -9,7 +9,7 @@ listing the nearest vocabulary entries.
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
 from typing import Any
@@ -47,6 +47,9 @@ class Vocabulary:
     materials: tuple[str, ...]
     sizes: tuple[str, ...]
     shapes: tuple[str, ...]
+    _confusable: dict[str, frozenset[str]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     @classmethod
     def from_dict(cls, data: dict[str, Any], source: str = "<dict>") -> Vocabulary:
@@ -121,14 +124,23 @@ class Vocabulary:
         return self.category_synonyms[self.canonical_category(category)]
 
     def confusable(self, category: str) -> frozenset[str]:
-        """Categories easily mistaken for ``category`` (excluding itself)."""
+        """Categories easily mistaken for ``category`` (excluding itself).
+
+        Memoised per name (the simulated detector asks for every visible instance, every
+        frame); the answer is an immutable set computed from the frozen vocabulary.
+        """
+        hit = self._confusable.get(category)
+        if hit is not None:
+            return hit
         c = self.canonical_category(category)
         out: set[str] = set()
         for g in self.confusable_groups:
             if c in g:
                 out |= g
         out.discard(c)
-        return frozenset(out)
+        frozen = frozenset(out)
+        self._confusable[category] = frozen
+        return frozen
 
     def are_confusable(self, a: str, b: str) -> bool:
         """Whether two categories are in one confusability group."""
