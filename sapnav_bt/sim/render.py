@@ -102,7 +102,8 @@ class FrameStats:
     and ``floor_row`` the first image row holding a floor pixel (the height when none).
     ``run_u``, ``run_r0``, ``run_r1`` and ``run_id`` are the vertical runs themselves: in
     column ``run_u[k]``, rows ``run_r0[k] .. run_r1[k] - 1`` show instance ``run_id[k]``
-    (runs tile the image exactly, sorted by column then row).  Equal to a full-image
+    (maximal runs: they tile the image exactly, sorted by column then row, and two runs that
+    follow each other in a column show different instances).  Equal to a full-image
     ``np.bincount`` / mask scan of ``RenderOutput.instance``, but read off the few vertical
     runs of the key table instead of every pixel, so that simulated perception does not pay a
     full-image pass per new frame.
@@ -448,8 +449,15 @@ class Renderer:
         last = np.ones(rr.size, dtype=bool)
         last[:-1] = uu[1:] != uu[:-1]
         end[last] = H
-        length = end - rr
         ids = keys.inst[kk].astype(np.int64)
+        # merge runs of one instance that follow each other down a column (successive parts
+        # of one object's top face, say): maximal runs of the instance image
+        first = np.ones(rr.size, dtype=bool)
+        first[1:] = (uu[1:] != uu[:-1]) | (ids[1:] != ids[:-1])
+        head = np.flatnonzero(first)
+        tail = np.append(head[1:] - 1, rr.size - 1)
+        rr, uu, ids, end = rr[head], uu[head], ids[head], end[tail]
+        length = end - rr
         n = max(int(self.raster.instance_colours.shape[0]), int(ids.max()) + 1)
         pixels = np.bincount(ids, weights=length, minlength=n).astype(np.int64)
         boxes = np.zeros((n, 4), dtype=np.int64)

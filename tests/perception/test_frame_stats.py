@@ -70,6 +70,20 @@ def test_stats_equal_a_full_scan(frames: list[Observation]) -> None:
             assert tuple(stats.boxes[iid].tolist()) == _box(inst, iid)
         rows = np.flatnonzero((inst == FLOOR_ID).any(axis=1))
         assert stats.floor_row == (int(rows[0]) if rows.size else inst.shape[0])
+        # the runs rebuild the instance image exactly and are maximal
+        rebuilt = np.full(inst.shape, -1, dtype=np.int64)
+        for u, r0, r1, i in zip(
+            stats.run_u.tolist(),
+            stats.run_r0.tolist(),
+            stats.run_r1.tolist(),
+            stats.run_id.tolist(),
+            strict=True,
+        ):
+            assert r1 > r0 and (rebuilt[r0:r1, u] == -1).all()
+            rebuilt[r0:r1, u] = i
+        np.testing.assert_array_equal(rebuilt, inst)
+        same_col = stats.run_u[1:] == stats.run_u[:-1]
+        assert not (same_col & (stats.run_id[1:] == stats.run_id[:-1])).any()
 
 
 def test_evidence_from_stats_equals_the_scan(frames: list[Observation]) -> None:

@@ -31,24 +31,30 @@ F64 = npt.NDArray[np.float64]
 I64 = npt.NDArray[np.int64]
 
 
-def _patch_table(stats: FrameStats, pr: I64, W: int, R: int, C: int, n_world: int) -> I64:
+def _patch_table(stats: FrameStats, pr: I64, W: int, R: int, C: int, indicative: F64) -> I64:
     """Pixels of each instance per patch, ``(R * C, n_ids)``, from the frame's vertical runs.
 
-    Equal to ``np.bincount(patch * n_ids + instance)`` over every pixel (integer counts), but
-    each run is split over the ``R`` row bands instead of visiting its pixels.  ``pr`` is the
-    row band of each image row.
+    ``indicative`` is the per-instance room-indicativeness table (rows = ids).  Entries of
+    instances whose row is all zero (floor, walls, ceiling, objects that say nothing about the
+    room) are left at 0: they only ever multiply that zero row, so every product, and hence
+    ``table @ indicative``, is bit for bit what the full-image ``np.bincount(patch * n_ids +
+    instance)`` gives.  The other runs are split over the ``R`` row bands (``pr`` is the band
+    of each image row) instead of visiting their pixels.
     """
+    n_world = int(indicative.shape[0])
     n_ids = max(n_world, int(np.flatnonzero(stats.pixels)[-1]) + 1)
+    says = np.zeros(n_ids, dtype=bool)
+    says[:n_world] = indicative.any(axis=1)
+    keep = np.flatnonzero(says[stats.run_id])
+    r0, r1 = stats.run_r0[keep], stats.run_r1[keep]
     H = int(pr.size)
     band0 = np.searchsorted(pr, np.arange(R, dtype=np.int64), side="left").astype(np.int64)
     band1 = np.append(band0[1:], H)
-    over = np.minimum(stats.run_r1[:, None], band1[None, :]) - np.maximum(
-        stats.run_r0[:, None], band0[None, :]
-    )
+    over = np.minimum(r1[:, None], band1[None, :]) - np.maximum(r0[:, None], band0[None, :])
     np.maximum(over, 0, out=over)
-    pc = stats.run_u * C // W
+    pc = stats.run_u[keep] * C // W
     key = (np.arange(R, dtype=np.int64)[None, :] * C + pc[:, None]) * n_ids
-    key += stats.run_id[:, None]
+    key += stats.run_id[keep][:, None]
     counts = np.bincount(key.ravel(), weights=over.ravel(), minlength=R * C * n_ids)
     return counts.astype(np.int64).reshape(R * C, n_ids)
 
@@ -74,7 +80,7 @@ class SimSceneEncoder:
         pr = (np.arange(H) * R // H).astype(np.int64)
         stats = ev.stats
         if stats is not None:
-            table = _patch_table(stats, pr, W, R, C, world.n_ids)
+            table = _patch_table(stats, pr, W, R, C, world.indicative)
         else:
             pc = (np.arange(W) * C // W).astype(np.int64)
             patch = (pr[:, None] * C + pc[None, :]).ravel()
