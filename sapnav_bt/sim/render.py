@@ -65,6 +65,7 @@ _Q = (_MIN_SHADE / _MAX_SHADE) ** (1.0 / (_LEVELS - 1))  # brightness ratio betw
 _EDGE_LEVELS = round(math.log(EDGE_FACTOR) / math.log(_Q))
 _CHUNK = 64
 _NO_HIT_Q = np.float32(-1.0e6)
+_ACCUMULATE_MAX_PIXELS = 1 << 17  # key tables up to 1 MiB: one minimum.accumulate (see below)
 
 
 def _brightness(level: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
@@ -97,9 +98,9 @@ class FrameStats:
     """Per-instance pixel statistics of one rendered frame, exact and computed from the runs.
 
     ``pixels[i]`` is the number of pixels whose instance id is ``i`` (length: the raster's
-    instance count, or more when a sentinel id is larger), ``boxes[i]`` the bounding box
-    ``(x0, y0, x1, y1)`` (exclusive ends) of those pixels (all zeros where ``pixels[i] == 0``)
-    and ``floor_row`` the first image row holding a floor pixel (the height when none).
+    instance count, or more when a sentinel id is larger) and ``floor_row`` the first image
+    row holding a floor pixel (the height when none); :meth:`box` gives an instance's
+    bounding box.
     ``run_u``, ``run_r0``, ``run_r1`` and ``run_id`` are the vertical runs themselves: in
     column ``run_u[k]``, rows ``run_r0[k] .. run_r1[k] - 1`` show instance ``run_id[k]``
     (maximal runs: they tile the image exactly, sorted by column then row, and two runs that
@@ -110,12 +111,21 @@ class FrameStats:
     """
 
     pixels: I64
-    boxes: I64
     floor_row: int
     run_u: I64
     run_r0: I64
     run_r1: I64
     run_id: I64
+
+    def box(self, iid: int) -> tuple[int, int, int, int] | None:
+        """Bounding box ``(x0, y0, x1, y1)`` (exclusive ends) of ``iid``'s pixels, from its
+        runs (``None`` when it is not in the frame)."""
+        sel = np.flatnonzero(self.run_id == iid)
+        if sel.size == 0:
+            return None
+        x0 = int(self.run_u[sel[0]])  # runs are sorted by column
+        x1 = int(self.run_u[sel[-1]]) + 1
+        return x0, int(self.run_r0[sel].min()), x1, int(self.run_r1[sel].max())
 
 
 @dataclass(frozen=True)
@@ -409,7 +419,7 @@ class Renderer:
         )
 
     def _frame_stats(self, keys: _Keys) -> FrameStats:
-        """Pixel counts, boxes and first floor row per instance, from the key table's runs.
+        """Pixel counts, maximal runs and first floor row per instance, from the key table.
 
         Down each column the key table is non-increasing (a running minimum), so it is a few
         vertical runs.  Every candidate start (a scattered part, or a sentinel's first row)
@@ -419,13 +429,12 @@ class Renderer:
         """
         H, W = self.height, self.width
         table = keys.table  # (H, W) view of the scratch table
-        flat = table.reshape(-1)
-        inside = keys.rows < H
-        r = keys.rows[inside]
-        u = keys.cols[inside]
-        k = np.flatnonzero(inside)
-        live = flat[r * W + u] == k
-        r, u, k = r[live], u[live], k[live]
+        # a part starting at row H (below the image) reads the table's spare last row
+        full = self._table.reshape(-1)
+        live = full[keys.rows * W + keys.cols] == np.arange(keys.rows.size)
+        live &= keys.rows < H
+        k = np.flatnonzero(live)
+        r, u = keys.rows[k], keys.cols[k]
         # sentinels: "ceiling" from row 0, "nothing" from _row_nothing, floor from _row_floor
         n_parts = keys.n_keys - 3
         starts = [(0, n_parts + 2), (self._row_nothing, n_parts + 1), (self._row_floor, n_parts)]
@@ -441,7 +450,7 @@ class Renderer:
         rr = np.concatenate(sr)
         uu = np.concatenate(su)
         kk = np.concatenate(sk)
-        order = np.argsort(uu * (H + 1) + rr, kind="stable")
+        order = np.argsort(uu * (H + 1) + rr)  # unique keys: any sort gives this order
         rr, uu, kk = rr[order], uu[order], kk[order]
         end = np.empty_like(rr)
         end[:-1] = rr[1:]
@@ -460,25 +469,10 @@ class Renderer:
         length = end - rr
         n = max(int(self.raster.instance_colours.shape[0]), int(ids.max()) + 1)
         pixels = np.bincount(ids, weights=length, minlength=n).astype(np.int64)
-        boxes = np.zeros((n, 4), dtype=np.int64)
-        big = np.iinfo(np.int64).max
-        x0 = np.full(n, big, dtype=np.int64)
-        y0 = np.full(n, big, dtype=np.int64)
-        x1 = np.zeros(n, dtype=np.int64)
-        y1 = np.zeros(n, dtype=np.int64)
-        np.minimum.at(x0, ids, uu)
-        np.minimum.at(y0, ids, rr)
-        np.maximum.at(x1, ids, uu + 1)
-        np.maximum.at(y1, ids, end)
-        seen = pixels > 0
-        boxes[seen, 0] = x0[seen]
-        boxes[seen, 1] = y0[seen]
-        boxes[seen, 2] = x1[seen]
-        boxes[seen, 3] = y1[seen]
-        floor_row = int(boxes[FLOOR_ID, 1]) if n > FLOOR_ID and seen[FLOOR_ID] else H
+        on_floor = rr[ids == FLOOR_ID]
+        floor_row = int(on_floor.min()) if on_floor.size else H
         return FrameStats(
             pixels=pixels,
-            boxes=boxes,
             floor_row=floor_row,
             run_u=uu,
             run_r0=rr,
@@ -563,8 +557,14 @@ class Renderer:
         table[self._row_floor :] = kf
         flat = table.reshape(-1)
         np.minimum.at(flat, (rows * W + us[:, None]).ravel(), key.ravel())
-        for v in range(1, H):  # running minimum down each column (faster than accumulate)
-            np.minimum(table[v], table[v - 1], out=table[v])
+        # running minimum down each column (integers: both ways give the same table).  One
+        # accumulate is about twice as fast while the table stays in cache (320×240); on
+        # larger frames it falls out of cache and the row loop is several times faster.
+        if H * W <= _ACCUMULATE_MAX_PIXELS:
+            np.minimum.accumulate(table[:H], axis=0, out=table[:H])
+        else:
+            for v in range(1, H):
+                np.minimum(table[v], table[v - 1], out=table[v])
 
         # attributes per key
         a = np.zeros((S, P), dtype=np.float32)

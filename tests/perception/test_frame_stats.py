@@ -67,7 +67,7 @@ def test_stats_equal_a_full_scan(frames: list[Observation]) -> None:
         assert ref.size == stats.pixels.size
         np.testing.assert_array_equal(stats.pixels, ref)
         for iid in np.flatnonzero(ref).tolist():
-            assert tuple(stats.boxes[iid].tolist()) == _box(inst, iid)
+            assert stats.box(iid) == _box(inst, iid)
         rows = np.flatnonzero((inst == FLOOR_ID).any(axis=1))
         assert stats.floor_row == (int(rows[0]) if rows.size else inst.shape[0])
         # the runs rebuild the instance image exactly and are maximal

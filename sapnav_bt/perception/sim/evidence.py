@@ -422,6 +422,11 @@ class ViewEvidence:
 
     def box(self, iid: int) -> tuple[int, int, int, int]:
         """Bounding box ``(x0, y0, x1, y1)`` (exclusive ends) of the instance's pixels."""
+        if iid not in self._boxes and self.stats is not None:
+            got = self.stats.box(iid)  # from the renderer's runs: no full-image mask
+            if got is None:
+                raise PerceptionError(f"instance {iid} is not visible in this view")
+            self._boxes[iid] = got
         if iid not in self._boxes:
             m = self.mask(iid)
             rows = np.flatnonzero(m.any(axis=1))
@@ -450,7 +455,6 @@ def compute_evidence(
     depth = observation.depth
     H, W = inst.shape
     stats = priv.stats
-    boxes: dict[int, tuple[int, int, int, int]] = {}
     if stats is not None:
         # the renderer's exact per-instance counts: no full-image pass here
         n_stat = int(stats.pixels.size)
@@ -470,10 +474,6 @@ def compute_evidence(
     detectable = np.zeros(n, dtype=bool)
     detectable[: world.n_ids] = world.detectable
     iids = np.flatnonzero((counts > 0) & detectable).astype(np.int64)
-    if stats is not None:
-        for i in iids.tolist():
-            x0, y0, x1, y1 = stats.boxes[i].tolist()
-            boxes[i] = (x0, y0, x1, y1)
 
     pose = priv.true_pose
     fx = (W / 2.0) / math.tan(math.radians(params.hfov_deg) / 2.0)
@@ -537,7 +537,6 @@ def compute_evidence(
         floor_samples=cells.astype(np.int64),
         depth=depth,
         stats=stats,
-        _boxes=boxes,
     )
 
 
