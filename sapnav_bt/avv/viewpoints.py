@@ -229,7 +229,10 @@ def visibility_scores(
     n_samples = np.maximum(np.ceil(dist / step_cells).astype(np.int64), 1)
 
     blocked = np.zeros(n * m, dtype=bool)
-    order = np.argsort(n_samples, kind="stable")
+    # a stable sort has one answer; on 16-bit keys numpy's is a radix sort (several times
+    # faster than on int64 for these 24 000 rays)
+    keys = n_samples.astype(np.int16) if int(n_samples.max()) < (1 << 15) else n_samples
+    order = np.argsort(keys, kind="stable")
     fw = np.float32(ww)
     for bucket in np.array_split(order, max(1, min(n_buckets, order.size))):
         if bucket.size == 0:
