@@ -65,6 +65,7 @@ _Q = (_MIN_SHADE / _MAX_SHADE) ** (1.0 / (_LEVELS - 1))  # brightness ratio betw
 _EDGE_LEVELS = round(math.log(EDGE_FACTOR) / math.log(_Q))
 _CHUNK = 64
 _NO_HIT_Q = np.float32(-1.0e6)
+_ACCUMULATE_MAX_PIXELS = 1 << 17  # key tables up to 1 MiB: one minimum.accumulate (see below)
 
 
 def _brightness(level: npt.NDArray[np.int64]) -> npt.NDArray[np.float64]:
@@ -88,6 +89,43 @@ class _Keys:
     inst: I32
     colour: I64
     n_keys: int
+    rows: I64
+    cols: I64
+
+
+@dataclass(frozen=True)
+class FrameStats:
+    """Per-instance pixel statistics of one rendered frame, exact and computed from the runs.
+
+    ``pixels[i]`` is the number of pixels whose instance id is ``i`` (length: the raster's
+    instance count, or more when a sentinel id is larger) and ``floor_row`` the first image
+    row holding a floor pixel (the height when none); :meth:`box` gives an instance's
+    bounding box.
+    ``run_u``, ``run_r0``, ``run_r1`` and ``run_id`` are the vertical runs themselves: in
+    column ``run_u[k]``, rows ``run_r0[k] .. run_r1[k] - 1`` show instance ``run_id[k]``
+    (maximal runs: they tile the image exactly, sorted by column then row, and two runs that
+    follow each other in a column show different instances).  Equal to a full-image
+    ``np.bincount`` / mask scan of ``RenderOutput.instance``, but read off the few vertical
+    runs of the key table instead of every pixel, so that simulated perception does not pay a
+    full-image pass per new frame.
+    """
+
+    pixels: I64
+    floor_row: int
+    run_u: I64
+    run_r0: I64
+    run_r1: I64
+    run_id: I64
+
+    def box(self, iid: int) -> tuple[int, int, int, int] | None:
+        """Bounding box ``(x0, y0, x1, y1)`` (exclusive ends) of ``iid``'s pixels, from its
+        runs (``None`` when it is not in the frame)."""
+        sel = np.flatnonzero(self.run_id == iid)
+        if sel.size == 0:
+            return None
+        x0 = int(self.run_u[sel[0]])  # runs are sorted by column
+        x1 = int(self.run_u[sel[-1]]) + 1
+        return x0, int(self.run_r0[sel].min()), x1, int(self.run_r1[sel].max())
 
 
 @dataclass(frozen=True)
@@ -96,13 +134,15 @@ class RenderOutput:
 
     ``rgb`` uint8 H×W×3; ``depth`` float32 H×W metric z-depth clipped to the camera's
     ``[min_depth, max_depth]``; ``depth_raw`` the unclipped z-depth (``inf`` where nothing was
-    hit); ``instance`` int32 H×W raster instance ids (1 floor, 2 ceiling, 0 nothing).
+    hit); ``instance`` int32 H×W raster instance ids (1 floor, 2 ceiling, 0 nothing);
+    ``stats`` the per-instance pixel counts and boxes of ``instance`` (see :class:`FrameStats`).
     """
 
     rgb: U8
     depth: F32
     depth_raw: F32
     instance: I32
+    stats: FrameStats | None = None
 
 
 class Renderer:
@@ -373,7 +413,72 @@ class Renderer:
         depth_clipped = np.clip(depth, self.camera.min_depth, self.camera.max_depth).astype(
             np.float32, copy=False
         )
-        return RenderOutput(rgb=rgb, depth=depth_clipped, depth_raw=depth, instance=inst)
+        stats = self._frame_stats(keys)
+        return RenderOutput(
+            rgb=rgb, depth=depth_clipped, depth_raw=depth, instance=inst, stats=stats
+        )
+
+    def _frame_stats(self, keys: _Keys) -> FrameStats:
+        """Pixel counts, maximal runs and first floor row per instance, from the key table.
+
+        Down each column the key table is non-increasing (a running minimum), so it is a few
+        vertical runs.  Every candidate start (a scattered part, or a sentinel's first row)
+        that still holds its own key after the running minimum starts a run; the run ends
+        where the column's next run starts.  Counting run lengths per instance is exact and
+        touches a few thousand runs instead of every pixel.
+        """
+        H, W = self.height, self.width
+        table = keys.table  # (H, W) view of the scratch table
+        # a part starting at row H (below the image) reads the table's spare last row
+        full = self._table.reshape(-1)
+        live = full[keys.rows * W + keys.cols] == np.arange(keys.rows.size)
+        live &= keys.rows < H
+        k = np.flatnonzero(live)
+        r, u = keys.rows[k], keys.cols[k]
+        # sentinels: "ceiling" from row 0, "nothing" from _row_nothing, floor from _row_floor
+        n_parts = keys.n_keys - 3
+        starts = [(0, n_parts + 2), (self._row_nothing, n_parts + 1), (self._row_floor, n_parts)]
+        sr: list[I64] = [r]
+        su: list[I64] = [u]
+        sk: list[I64] = [k]
+        for row0, key in starts:
+            if row0 < H:
+                hold = np.flatnonzero(table[row0] == key)
+                sr.append(np.full(hold.size, row0, dtype=np.int64))
+                su.append(hold.astype(np.int64))
+                sk.append(np.full(hold.size, key, dtype=np.int64))
+        rr = np.concatenate(sr)
+        uu = np.concatenate(su)
+        kk = np.concatenate(sk)
+        order = np.argsort(uu * (H + 1) + rr)  # unique keys: any sort gives this order
+        rr, uu, kk = rr[order], uu[order], kk[order]
+        end = np.empty_like(rr)
+        end[:-1] = rr[1:]
+        end[-1] = H
+        last = np.ones(rr.size, dtype=bool)
+        last[:-1] = uu[1:] != uu[:-1]
+        end[last] = H
+        ids = keys.inst[kk].astype(np.int64)
+        # merge runs of one instance that follow each other down a column (successive parts
+        # of one object's top face, say): maximal runs of the instance image
+        first = np.ones(rr.size, dtype=bool)
+        first[1:] = (uu[1:] != uu[:-1]) | (ids[1:] != ids[:-1])
+        head = np.flatnonzero(first)
+        tail = np.append(head[1:] - 1, rr.size - 1)
+        rr, uu, ids, end = rr[head], uu[head], ids[head], end[tail]
+        length = end - rr
+        n = max(int(self.raster.instance_colours.shape[0]), int(ids.max()) + 1)
+        pixels = np.bincount(ids, weights=length, minlength=n).astype(np.int64)
+        on_floor = rr[ids == FLOOR_ID]
+        floor_row = int(on_floor.min()) if on_floor.size else H
+        return FrameStats(
+            pixels=pixels,
+            floor_row=floor_row,
+            run_u=uu,
+            run_r0=rr,
+            run_r1=end,
+            run_id=ids,
+        )
 
     def _step_keys(
         self,
@@ -452,8 +557,14 @@ class Renderer:
         table[self._row_floor :] = kf
         flat = table.reshape(-1)
         np.minimum.at(flat, (rows * W + us[:, None]).ravel(), key.ravel())
-        for v in range(1, H):  # running minimum down each column (faster than accumulate)
-            np.minimum(table[v], table[v - 1], out=table[v])
+        # running minimum down each column (integers: both ways give the same table).  One
+        # accumulate is about twice as fast while the table stays in cache (320×240); on
+        # larger frames it falls out of cache and the row loop is several times faster.
+        if H * W <= _ACCUMULATE_MAX_PIXELS:
+            np.minimum.accumulate(table[:H], axis=0, out=table[:H])
+        else:
+            for v in range(1, H):
+                np.minimum(table[v], table[v - 1], out=table[v])
 
         # attributes per key
         a = np.zeros((S, P), dtype=np.float32)
@@ -490,6 +601,8 @@ class Renderer:
             inst=np.concatenate([inst.ravel(), np.array([FLOOR_ID, 0, CEILING_ID], np.int32)]),
             colour=np.concatenate([colour.ravel(), np.array(sentinel_c, dtype=np.int64)]),
             n_keys=n_keys,
+            rows=rows.ravel(),
+            cols=np.repeat(us, P),
         )
 
     def _room_at(self, x: float, y: float) -> int:
