@@ -1,7 +1,7 @@
 """Trace every final spatial "no" on a true target: which room it was judged in, and why.
 
 Usage: ``python benchmarks/trace_spatial_rejections.py [EPISODE_ID...] [--episodes FILE]
-[--tree sapnav] [--levels room,region]``. Runs each episode (default: every room and region
+[--tree sapnav] [--levels room,region] [--profile realistic]``. Runs each episode (default: every room and region
 episode of ``results/dev/episodes.jsonl``) and prints one JSON line per episode with, for each
 spatial verdict that blacklists a true target: the stage (room type or region VQA), its
 confidence and reason, the candidate's true room, the true rooms the segmented room ``R_k``
@@ -36,6 +36,7 @@ def main() -> None:
     p.add_argument("--tree", default="sapnav")
     p.add_argument("--levels", default="room,region")
     p.add_argument("--config", default=None, help="SapNavConfig YAML (dev uses 320x240)")
+    p.add_argument("--profile", default="realistic", help="simulated perception profile")
     args = p.parse_args()
     cfg = (
         SapNavConfig.from_yaml(args.config)
@@ -46,7 +47,7 @@ def main() -> None:
     levels = set(args.levels.split(","))
     ids = args.ids or [i for i, e in eps.items() if e.granularity.value in levels]
     for eid in ids:
-        print(json.dumps(trace_episode(eps[eid], cfg, args.tree)), flush=True)
+        print(json.dumps(trace_episode(eps[eid], cfg, args.tree, args.profile)), flush=True)
 
 
 def _room_mix(env: SimEnv, self: Any, room_id: int) -> dict[str, float]:
@@ -66,10 +67,12 @@ def _room_mix(env: SimEnv, self: Any, room_id: int) -> dict[str, float]:
     return {k: round(v / n, 2) for k, v in names.most_common(4)}
 
 
-def trace_episode(ep: Any, cfg: SapNavConfig, tree: str) -> dict[str, Any]:
+def trace_episode(
+    ep: Any, cfg: SapNavConfig, tree: str, profile: str = "realistic"
+) -> dict[str, Any]:
     """Run one episode; every final spatial "no" on a true target, with its context."""
     env = SimEnv(cfg)
-    suite = make_sim_suite("realistic")
+    suite = make_sim_suite(profile)
     agent = NavAgent(tree, suite, env.intrinsics, cfg)
     rows: list[dict[str, Any]] = []
     original = qs.QSSR.check

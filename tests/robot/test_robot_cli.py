@@ -269,7 +269,9 @@ def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(
         moving = threading.Event()
 
         def interrupt_when_moving() -> None:
-            deadline = time.monotonic() + 60
+            # waits as long as the test may run: on a loaded machine the set-up (house,
+            # server, first frames) can take a minute before the first twist
+            deadline = time.monotonic() + 170
             while time.monotonic() < deadline:
                 if any(v or w for _, v, w in server.twists):
                     moving.set()
