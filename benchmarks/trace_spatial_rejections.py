@@ -1,12 +1,13 @@
 """Trace every final spatial "no" on a true target: which room it was judged in, and why.
 
 Usage: ``python benchmarks/trace_spatial_rejections.py [EPISODE_ID...] [--episodes FILE]
-[--tree sapnav] [--levels room,region] [--profile realistic]``. Runs each episode (default: every room and region
-episode of ``results/dev/episodes.jsonl``) and prints one JSON line per episode with, for each
-spatial verdict that blacklists a true target: the stage (room type or region VQA), its
-confidence and reason, the candidate's true room, the true rooms the segmented room ``R_k``
-covers (share of its cells), ``C_k``, the true rooms the snapshots ``V_k`` were taken in,
-and the step. Evaluation-side diagnosis: it reads the simulator's ground truth.
+[--tree sapnav] [--levels room,region] [--profile realistic]``. Runs each episode (default:
+every room and region episode of ``results/dev/episodes.jsonl``) and prints one JSON line per
+episode with, for each spatial verdict that blacklists a true target: the stage (room type
+or region VQA), its confidence and reason, the candidate's true room, the true rooms the
+segmented room ``R_k`` covers (share of its cells), ``C_k``, the true rooms the snapshots
+``V_k`` were taken in, and the step. Evaluation-side diagnosis: it reads the simulator's
+ground truth.
 """
 
 from __future__ import annotations

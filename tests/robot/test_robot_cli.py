@@ -5,6 +5,7 @@ refusals that keep ground truth off a robot; and the package without the ros ext
 from __future__ import annotations
 
 import json
+import signal
 import socket
 import subprocess
 import sys
@@ -240,12 +241,11 @@ print("ok")
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr
 
 
-def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(
-    tmp_path: Path, vlm: list[str], capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(tmp_path: Path, vlm: list[str]) -> None:
+    """A real Ctrl-C (SIGINT) to a running ``sapnav robot`` process: it exits with 130 and
+    the last velocity command the robot received is zero."""
     pytest.importorskip("roslibpy")
     pytest.importorskip("websockets")
-    import _thread
     import time
 
     from sapnav_bt.core.config import SapNavConfig
@@ -265,30 +265,48 @@ def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(
     cfg = SapNavConfig.from_yaml(cfg_file)
     ep = generate_episodes(generate_house(1), 1, seed=0, config=cfg)[0]
     server = LoopbackRosbridge(SimEnv(cfg), ep, RobotProfile.from_yaml(prof)).start()
+    args = ["robot", "--rosbridge", server.url, "--instruction", "find the tv"]
+    # the sapnav command in its own process, with the same blind stand-ins as the vlm fixture
+    runner = (
+        "import sys; from dataclasses import replace\n"
+        f"sys.path.insert(0, {str(Path(__file__).parent)!r})\n"
+        "import test_robot_cli as t, sapnav_bt.perception.factory as f\n"
+        "real = f.make_perception\n"
+        "def blind(cfg, profile='realistic'):\n"
+        "    b = t._Blind()\n"
+        "    return replace(real(cfg, profile), detector=b, scene_encoder=b, image_text=b)\n"
+        "f.make_perception = blind\n"
+        "sys.exit(t.main(sys.argv[1:]))\n"
+    )
+    cmd = [sys.executable, "-c", runner, *args, "--robot-profile", str(prof)]
+    proc = subprocess.Popen(
+        [*cmd, "--config", cfg_file, *vlm],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
-        moving = threading.Event()
-
-        def interrupt_when_moving() -> None:
-            # waits as long as the test may run: on a loaded machine the set-up (house,
-            # server, first frames) can take a minute before the first twist
-            deadline = time.monotonic() + 170
-            while time.monotonic() < deadline:
-                if any(v or w for _, v, w in server.twists):
-                    moving.set()
-                    time.sleep(0.3)
-                    _thread.interrupt_main()  # what Ctrl-C does
-                    return
-                time.sleep(0.02)
-
-        threading.Thread(target=interrupt_when_moving, daemon=True).start()
-        args = ["robot", "--rosbridge", server.url, "--instruction", "find the tv"]
-        rc = main([*args, "--robot-profile", str(prof), "--config", cfg_file, *vlm])
-        assert moving.is_set()
-        assert rc == 130
-        assert "interrupted" in capsys.readouterr().err
+        # on a loaded machine the start-up (imports, house, first frames) can take a while
+        deadline = time.monotonic() + 150
+        while time.monotonic() < deadline and proc.poll() is None:
+            if any(v or w for _, v, w in server.twists):
+                break
+            time.sleep(0.02)
+        assert proc.poll() is None, (
+            f"the robot run ended before it moved: {proc.stderr.read() if proc.stderr else ''}"
+        )
+        assert any(v or w for _, v, w in server.twists), "the robot never moved"
+        time.sleep(0.3)
+        proc.send_signal(signal.SIGINT)  # what Ctrl-C does
+        _, err = proc.communicate(timeout=60)
+        assert proc.returncode == 130, err
+        assert "interrupted" in err
         deadline = time.monotonic() + 5
         while time.monotonic() < deadline and server.twists[-1][1:] != (0.0, 0.0):
             time.sleep(0.02)
         assert server.twists[-1][1:] == (0.0, 0.0)  # stopped, and nothing moved it after
     finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
         server.stop()
