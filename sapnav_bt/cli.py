@@ -249,16 +249,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .perception.parser import RuleBasedParser
     from .sim.env import SimEnv
     from .sim.episodes import episode_for_goal, generate_episodes
-    from .trees.builders import tree_names
 
-    if args.tree.endswith((".yaml", ".yml")):
-        from .trees.files import register_tree_file
-
-        args.tree = register_tree_file(args.tree, name=args.tree, replace=True)
-    if args.tree not in tree_names():
-        raise SapNavError(
-            f"--tree: unknown tree {args.tree!r}; choose from {', '.join(tree_names())}"
-        )
+    _resolve_tree(args)
     cfg = _with_perception_flags(
         SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig(), args
     )
@@ -501,7 +493,8 @@ def _robot_perception(cfg: Any) -> Any:
     return suite
 
 
-def _robot_tree(args: argparse.Namespace) -> str:
+def _resolve_tree(args: argparse.Namespace) -> str:
+    """``--tree``: a registered name, or a tree file (registered under its path)."""
     from .trees.builders import tree_names
 
     if args.tree.endswith((".yaml", ".yml")):
@@ -524,7 +517,7 @@ def cmd_robot(args: argparse.Namespace) -> int:
     from .robot.link import make_link
     from .trees.agent import NavAgent
 
-    tree = _robot_tree(args)
+    tree = _resolve_tree(args)
     profile = _robot_profile(args)
     cfg = _robot_config(args)
     suite = _robot_perception(cfg)  # refused before anything connects
@@ -576,7 +569,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     from .trees.agent import NavAgent
     from .viz.recording import EpisodeRecorder
 
-    tree = _robot_tree(args)
+    tree = _resolve_tree(args)
     profile = _robot_profile(args)
     cfg = _robot_config(args)
     suite = _robot_perception(cfg)
