@@ -534,6 +534,7 @@ def cmd_robot(args: argparse.Namespace) -> int:
     recorder = None
     try:
         agent = NavAgent(tree, suite, env.intrinsics, cfg, env.camera_height, env.depth_range)
+        env.waypoint_source = lambda: agent.action_path  # waypoint mode: the next waypoint
         if args.record:
             from .viz.recording import EpisodeRecorder
 

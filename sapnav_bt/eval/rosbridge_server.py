@@ -85,6 +85,7 @@ class LoopbackRosbridge:
         self._clock = time.time()
         self._priv: OrderedDict[float, SimPrivileged] = OrderedDict()
         self._segment = False
+        self._last_obs: Observation | None = None
         self._paused = False
         self._cancelled: set[str] = set()
         self.actions: list[Action] = []
@@ -93,6 +94,8 @@ class LoopbackRosbridge:
         """``(time.monotonic(), linear.x, angular.z)`` of every ``cmd_vel`` received."""
         self.goals: list[tuple[str, Pose, int]] = []
         """``(goal id, target, final status)`` of every NavigateToPose goal."""
+        self.goal_starts: list[Pose] = []
+        """Where the robot stood (odometry frame) when each goal of :attr:`goals` began."""
         self.finished = threading.Event()
         """Set when the episode ends (STOP or the step budget)."""
         self._server: Any = None
@@ -182,6 +185,7 @@ class LoopbackRosbridge:
     def _render(self, obs: Observation) -> None:
         """Encode the simulator's current view as this frame's messages and publish them."""
         env, p = self.env, self.profile
+        self._last_obs = obs
         self._stamp = max(self._stamp + 0.001, time.time() - self._clock + 1.0)
         header = codecs.header(self._stamp, p.frames.odom)
         stamp = codecs.stamp_seconds(header)  # exactly what a client decodes
@@ -391,6 +395,9 @@ class LoopbackRosbridge:
             reply("action_result", {"error_code": 1, "error_msg": str(exc)}, status=6, result=False)
             return
         status = 4
+        with self._lock:
+            start = self.env.odometry_pose
+            applied = len(self.actions)
         for _ in range(self.max_goal_actions):
             if gid in self._cancelled:
                 status = 5
@@ -420,7 +427,13 @@ class LoopbackRosbridge:
                 break
         else:
             status = 6
-        self.goals.append((gid, goal, status))
+        with self._lock:
+            self.goal_starts.append(start)
+            self.goals.append((gid, goal, status))
+            if len(self.actions) == applied and self._last_obs is not None:
+                # a goal reached where the robot stands: a real camera keeps streaming, so
+                # the client's next frame is this view, newly stamped
+                self._render(self._last_obs)
         reply(
             "action_result",
             {"error_code": 0 if status == 4 else 1, "error_msg": ""},

@@ -101,6 +101,11 @@ class WorldModel:
         self.step = 0
         self.last_update: UpdateInfo | None = None
         self.last_path: Path | None = None
+        self._tick_path: tuple[Path, Action] | None = None
+        self.action_path: Path | None = None
+        """The path the last noted action followed (``None``: that action was a turn in
+        place, a recovery move, STOP, …, not a step along a planned path). A robot in
+        waypoint mode sends the path's next waypoint instead of the action's end pose."""
         self.last_detections: list[Detection] = []
         self.current_detections: dict[int, Detection] = {}
         self.timings = StepTimings()
@@ -121,6 +126,8 @@ class WorldModel:
         self._blacklist.clear()
         self.controller.reset()
         self.last_path = None
+        self._tick_path = None
+        self.action_path = None
         self._goal_memo = {}
         self._last_pose = None
         self._last_action = None
@@ -320,6 +327,7 @@ class WorldModel:
             raise PlanningError("no goal to plan to")
         if min(math.hypot(pose.x - gx, pose.y - gy) for gx, gy in goals) <= tolerance:
             return None
+        self._tick_path = None
         if self.controller.is_stuck():
             action = self.controller.recovery_action()
         else:
@@ -327,6 +335,7 @@ class WorldModel:
             if path.length_m <= tolerance or len(path.waypoints) < 2:
                 return None
             action = self.controller.next_action(pose, path)
+            self._tick_path = (path, action)
         return action
 
     def note_action(self, pose: Pose, action: Action) -> None:
@@ -336,6 +345,10 @@ class WorldModel:
         """
         self.controller.observe(pose, action)
         self._last_action = action
+        followed = self._tick_path
+        # the path counts only when the emitted action is the one the path gave
+        self.action_path = followed[0] if followed is not None and followed[1] == action else None
+        self._tick_path = None
 
     def face(self, pose: Pose, target: tuple[float, float]) -> Action | None:
         """A turn toward ``target``, or ``None`` when already facing it."""

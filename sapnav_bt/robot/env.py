@@ -8,9 +8,14 @@ unchanged. Motion has two modes (``profile.motion.mode``):
   ``control_rate_hz``, either timed (speed × time) or odometry-closed (until the odometry
   shows the 0.25 m / 30°, or a timeout: a blocked move), never above the profile's speed
   limits, always ending with a zero twist;
-* ``waypoint``: the action's end pose (0.25 m ahead, or the heading ±30°) as a Nav2
-  ``NavigateToPose`` goal through rosbridge's action interface, with feedback logged and a
-  cancel on timeout.
+* ``waypoint``: a Nav2 ``NavigateToPose`` goal through rosbridge's action interface, with
+  feedback logged and a cancel on timeout. With ``motion.waypoint_target: path`` (the
+  default) and a :attr:`RobotEnv.waypoint_source` (``sapnav robot`` connects the agent's
+  :attr:`~sapnav_bt.trees.agent.NavAgent.action_path`), an action that follows a planned
+  path sends the planner's next waypoint: the point ``waypoint_lookahead_m`` along the
+  path's first straight (collision-checked) segment, heading along it
+  (:func:`path_waypoint`); turns in place, recovery moves and ``waypoint_target: action``
+  send the action's end pose (0.25 m ahead, or the heading ±30°).
 
 ``STOP`` publishes zero velocity, cancels any goal and publishes ``"stop"`` on the status
 topic (``"end"`` when the step budget runs out). After a move the next observation is the
@@ -43,7 +48,7 @@ import logging
 import math
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..core.errors import (
@@ -84,6 +89,26 @@ NAVIGATE = "nav2_msgs/action/NavigateToPose"
 GOAL_SUCCEEDED, GOAL_CANCELED, GOAL_ABORTED = 4, 5, 6
 REJECT_LOG_EVERY_S = 5.0
 """A topic's rejections after the first are logged at most this often (with a count)."""
+
+
+def path_waypoint(
+    waypoints: Sequence[tuple[float, float]], lookahead: float, min_m: float = 0.05
+) -> Pose | None:
+    """The goal of a path-following step: up to ``lookahead`` metres along the path's first
+    segment, heading along it; ``None`` when that segment is shorter than ``min_m``.
+
+    The planner's waypoints are corners of a shortcut path whose straight segments it
+    checked against the map, so the first segment (from the robot's own position) is free;
+    a goal past the first corner could cut it. Nav2 plans its own way to the goal anyway.
+    """
+    if len(waypoints) < 2:
+        return None
+    (x0, y0), (x1, y1) = waypoints[0], waypoints[1]
+    seg = math.hypot(x1 - x0, y1 - y0)
+    if seg < min_m:
+        return None
+    t = min(1.0, lookahead / seg)
+    return Pose(x=x0 + t * (x1 - x0), y=y0 + t * (y1 - y0), yaw=math.atan2(y1 - y0, x1 - x0))
 
 
 def target_pose(pose: Pose, action: Action, step_m: float, turn: float) -> Pose:
@@ -140,6 +165,11 @@ class RobotEnv:
         self._last_obs: Observation | None = None
         self._last_stamp = -math.inf
         self._closed = threading.Event()
+        self.waypoint_source: Callable[[], Sequence[tuple[float, float]] | None] | None = None
+        """Waypoint mode: returns the waypoints of the path the agent's last action followed
+        (``None``: that action was not a path step); see :func:`path_waypoint`."""
+        self.waypoint_goals = 0
+        """Waypoint mode: goals sent at a path waypoint (the rest were action end poses)."""
         self._subscribe()
         self._watchdog = threading.Thread(
             target=self._watch, args=(watchdog_period_s,), name="sapnav-watchdog", daemon=True
@@ -511,7 +541,15 @@ class RobotEnv:
     def _move_waypoint(self, action: Action) -> None:
         m = self.profile.motion
         assert self._last_obs is not None
-        goal_pose = target_pose(self._last_obs.pose, action, m.forward_step_m, m.turn_angle)
+        goal_pose = None
+        if m.waypoint_target == "path" and self.waypoint_source is not None:
+            path = self.waypoint_source()
+            if path is not None:
+                goal_pose = path_waypoint(path, m.waypoint_lookahead_m)
+        if goal_pose is None:
+            goal_pose = target_pose(self._last_obs.pose, action, m.forward_step_m, m.turn_angle)
+        else:
+            self.waypoint_goals += 1
         finished = threading.Event()
         outcome: dict[str, Any] = {}
 

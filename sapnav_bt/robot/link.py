@@ -192,12 +192,32 @@ class RoslibpyLink:
         if client is not None:
             client.cancel_goal(goal_id)
 
-    def close(self) -> None:
-        """Close the websocket; roslibpy's network thread stays (it cannot restart)."""
+    def close(self, timeout: float = 2.0) -> None:
+        """Close the websocket after everything published so far has gone out.
+
+        roslibpy sends from its network thread: ``publish`` and ``Ros.close`` only queue work
+        there and return. A process that exits right after ``close`` (Ctrl-C) would kill that
+        daemon thread with the last zero-velocity commands still queued, leaving the robot
+        on its previous command. So this waits (up to ``timeout`` seconds) for the closing
+        handshake: the close frame is queued after every earlier message, and the server
+        answers it only after reading them. roslibpy's network thread itself stays (it
+        cannot restart).
+        """
         self._closed = True
+        gone = threading.Event()
         try:
             self._ros.factory.stopTrying()
+            if not self._ros.is_connected:
+                return
+            self._ros.on("close", lambda *_a: gone.set())
             self._ros.close()
+            if not gone.wait(timeout):
+                log.warning(
+                    "rosbridge at %s did not confirm the close within %g s: the last "
+                    "commands may not have reached the robot",
+                    self.url,
+                    timeout,
+                )
         except Exception as exc:  # closing a dead connection must not mask the real error
             log.debug("closing the rosbridge connection: %s", exc)
 

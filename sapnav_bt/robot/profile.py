@@ -91,6 +91,15 @@ class Motion(_Section):
     yaw_tolerance_deg: float = Field(3.0, ge=0.0)
     settle_s: float = Field(0.0, ge=0.0, le=5.0, description="wait after a move before a frame")
     goal_timeout_s: float = Field(30.0, gt=0.0, description="waypoint mode: one goal at most")
+    waypoint_target: Literal["path", "action"] = Field(
+        "path",
+        description="waypoint mode: path: the planner's next waypoint (a point up to "
+        "waypoint_lookahead_m along the path the agent follows, on its first straight "
+        "segment); action: the pose one discrete action would reach (turns in place always)",
+    )
+    waypoint_lookahead_m: float = Field(
+        0.75, gt=0.0, le=3.0, description="waypoint mode: how far along the path a goal lies"
+    )
 
     @model_validator(mode="after")
     def _limits(self) -> Motion:

@@ -246,6 +246,14 @@ class NavAgent:
         self.step += 1
         return Action(action)
 
+    @property
+    def action_path(self) -> list[tuple[float, float]] | None:
+        """The waypoints of the planned path the last action followed (``None``: it was a
+        turn in place, a recovery move, STOP, or there is no episode). A robot in waypoint
+        mode sends the path's next waypoint as its navigation goal."""
+        path = self.world.action_path if self.world is not None else None
+        return None if path is None else list(path.waypoints)
+
     def statuses(self) -> dict[str, tuple[str, str]]:
         """Each node's status and feedback message after the last tick."""
         assert self.root is not None

@@ -149,6 +149,7 @@ def run_through() -> Callable[[Any, Any], tuple[EpisodeResult, list[Action]]]:
             env.camera_height,
             env.depth_range,
         ) as agent:
+            env.waypoint_source = lambda: agent.action_path  # as `sapnav robot` connects it
             result = run_episode(
                 env, agent, easy_episode(), on_step=lambda _s, _o, a, _g: actions.append(a)
             )

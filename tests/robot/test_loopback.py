@@ -17,6 +17,20 @@ from sapnav_bt.core.types import Action
 pytestmark = pytest.mark.timeout(120)
 
 
+def _settled(server: Any, quiet_s: float = 0.2, timeout: float = 5.0) -> list[Any]:
+    """The twists the server received, once none arrived for ``quiet_s`` (commands travel
+    through the client's network thread: one published just now may still be in flight)."""
+    deadline = time.monotonic() + timeout
+    seen, since = len(server.twists), time.monotonic()
+    while time.monotonic() < deadline:
+        time.sleep(0.02)
+        if len(server.twists) != seen:
+            seen, since = len(server.twists), time.monotonic()
+        elif time.monotonic() - since >= quiet_s and seen:
+            break
+    return list(server.twists)
+
+
 def _sim_result(server: Any) -> Any:
     from sapnav_bt.eval.metrics import episode_result_from_env
 
@@ -28,9 +42,14 @@ def _sim_result(server: Any) -> Any:
     [
         {"mode": "discrete", "discrete_control": "odometry"},
         {"mode": "discrete", "discrete_control": "timed", "topics": {"odometry": None}},
-        {"mode": "waypoint"},
+        {"mode": "waypoint", "waypoint_target": "action"},
         {"mode": "discrete", "bridge": {"transport": "cbor"}},
-        {"mode": "waypoint", "bridge": {"transport": "cbor"}, "topics": {"odometry": None}},
+        {
+            "mode": "waypoint",
+            "waypoint_target": "action",
+            "bridge": {"transport": "cbor"},
+            "topics": {"odometry": None},
+        },
     ],
     ids=["discrete-odometry", "discrete-timed-tf", "waypoint", "cbor-discrete", "cbor-waypoint-tf"],
 )
@@ -58,13 +77,50 @@ def test_episode_through_the_bridge_matches_the_direct_run(
         assert not server.goals
         assert any(v > 0 for _, v, _ in server.twists)
         assert max(abs(v) for _, v, _ in server.twists) <= 2.5  # the profile's speed
-    assert server.twists[-1][1:] == (0.0, 0.0)  # left stopped
+    assert _settled(server)[-1][1:] == (0.0, 0.0)  # left stopped
     subs = server.subscriptions()
     t = env.profile.topics
     images = "cbor" if env.profile.bridge.transport == "cbor" else "none"
     assert subs[t.color] == [images] and subs[t.depth] == [images]
     assert subs[t.camera_info] == ["none"]  # small messages stay JSON
     assert subs[t.odometry or t.tf] == ["none"]
+
+
+@pytest.mark.parametrize("transport", ["roslibpy", "cbor"])
+def test_waypoint_mode_sends_the_planners_next_waypoints_and_succeeds_like_the_direct_run(
+    bridge: Any, profile_for: Any, direct: Any, run_through: Any, transport: str
+) -> None:
+    """``waypoint_target: path`` (the default): a path step becomes a NavigateToPose goal on
+    the path's first straight segment, up to ``waypoint_lookahead_m`` ahead, so the robot
+    covers the way in fewer, longer moves; the episode ends with the same success."""
+    server, env = bridge(
+        profile_for(mode="waypoint", waypoint_lookahead_m=1.0, bridge={"transport": transport})
+    )
+    result, actions = run_through(server, env)
+    assert result.error is None, result.error
+    sim = _sim_result(server)
+    assert sim.success == direct.result.success and result.stop_called
+    assert env.waypoint_goals > 0  # path waypoints were sent …
+    assert len(server.goals) == sum(a != Action.STOP for a in actions)
+    reaches = [
+        math.hypot(g.x - p.x, g.y - p.y)
+        for (_, g, _), p in zip(server.goals, server.goal_starts, strict=True)
+    ]
+    assert max(reaches) > 0.5  # … farther than one 0.25 m step
+    assert max(reaches) <= 1.0 + 1e-6  # never past the lookahead
+    assert len(actions) < direct.result.steps  # fewer ticks for the same way
+    assert _settled(server)[-1][1:] == (0.0, 0.0)
+
+
+def test_path_waypoint_stays_on_the_first_segment() -> None:
+    from sapnav_bt.robot.env import path_waypoint
+
+    wp = path_waypoint([(0.0, 0.0), (0.5, 0.0), (0.5, 3.0)], lookahead=1.0)
+    assert wp is not None and (wp.x, wp.y, wp.yaw) == (0.5, 0.0, 0.0)  # the corner, not past it
+    wp = path_waypoint([(1.0, 1.0), (1.0, 4.0)], lookahead=0.75)
+    assert wp is not None and (wp.x, wp.y) == (1.0, 1.75) and wp.yaw == pytest.approx(math.pi / 2)
+    assert path_waypoint([(0.0, 0.0)], 1.0) is None
+    assert path_waypoint([(0.0, 0.0), (0.01, 0.0)], 1.0) is None  # a degenerate segment
 
 
 def _goal_outcomes(server: Any) -> list[tuple[Any, bool]]:
@@ -122,7 +178,7 @@ def test_sensors_that_never_come_back_end_the_step_with_a_clear_error(
     server.pause_sensors(True)
     with pytest.raises(RobotConnectionError, match="no fresh synchronised RGB-D frame"):
         env.step(Action.MOVE_FORWARD)
-    assert server.twists[-1][1:] == (0.0, 0.0)
+    assert _settled(server)[-1][1:] == (0.0, 0.0)
 
 
 @pytest.mark.parametrize("transport", ["roslibpy", "cbor"])
@@ -207,7 +263,8 @@ def test_the_estop_halts_the_tree_and_stops_the_robot(
         env.step(Action.MOVE_FORWARD)
     assert env.done
     assert server.actions == []  # the move never reached the robot
-    assert server.twists and server.twists[-1][1:] == (0.0, 0.0)
+    twists = _settled(server)
+    assert twists and twists[-1][1:] == (0.0, 0.0)
     with pytest.raises(RobotHaltedError, match="release it"):
         env.reset(episode)  # still pressed: no new episode
 

@@ -241,12 +241,10 @@ print("ok")
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr
 
 
-# Marked slow (run with -m slow) because it fails outside isolation, which is a real defect
-# to fix first (issue 17's notes): alone it passes in ~8 s (3 of 3 runs), but after the other
-# robot tests (`pytest -m "slow or not slow" tests/robot`) the last twist the robot received
-# after Ctrl-C was (0.0, 0.5) — a turn, not a stop — and in three full-suite runs the
-# interrupted run did not end within the timeout (in-process twice, as a subprocess once).
-@pytest.mark.slow
+# This test failed outside isolation (2 of 3 runs of the robot tests: the last twist after
+# Ctrl-C was a turn) until RoslibpyLink.close() waited for the closing handshake: the process
+# exited with its final zero twists still queued in roslibpy's network thread
+# (tests/robot/test_link_close.py isolates that).
 def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(tmp_path: Path, vlm: list[str]) -> None:
     """A real Ctrl-C (SIGINT) to a running ``sapnav robot`` process: it exits with 130 and
     the last velocity command the robot received is zero."""
@@ -310,7 +308,10 @@ def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(tmp_path: Path, vlm:
         deadline = time.monotonic() + 5
         while time.monotonic() < deadline and server.twists[-1][1:] != (0.0, 0.0):
             time.sleep(0.02)
-        assert server.twists[-1][1:] == (0.0, 0.0)  # stopped, and nothing moved it after
+        t0 = server.twists[0][0]
+        tail = [(round(t - t0, 3), v, w) for t, v, w in server.twists[-8:]]
+        # stopped, and nothing moved it after
+        assert server.twists[-1][1:] == (0.0, 0.0), f"last twists {tail}; stderr: {err[-2000:]}"
     finally:
         if proc.poll() is None:
             proc.kill()

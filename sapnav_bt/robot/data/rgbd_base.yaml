@@ -37,6 +37,8 @@ motion:
   yaw_tolerance_deg: 3.0                  # ... and a turn this close
   settle_s: 0.1                           # wait after a move before taking the next frame
   goal_timeout_s: 30.0                    # waypoint mode: cancel a goal after this long
+  waypoint_target: path                   # waypoint mode: path (the planner's next waypoint) or action
+  waypoint_lookahead_m: 0.75              # waypoint mode: how far along the path a goal lies
 safety:
   stale_after_s: 0.5                      # sensor data older than this stops the robot
   frame_timeout_s: 10.0                   # no fresh frame for this long ends the episode
