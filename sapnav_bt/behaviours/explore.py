@@ -47,7 +47,10 @@ class Explore(SapNavBehaviour):
     it). Only when no frontier is reachable with the navigable map's safety margin are they
     tried again without it (the bare agent radius: a gap the body fits through but the
     margin on noisy depth closes) — the last resort before giving up, so it never changes
-    the choice while a frontier is reachable the normal way.
+    the choice while a frontier is reachable the normal way. Only then, last, come the
+    frontiers of the navigable layer without the margin (``WorldPort.best_frontier(...,
+    tight_layer=True)``): where a narrow, seen-free gap is the only border with the unknown,
+    no ordinary frontier exists although the house is not explored.
     """
 
     PORTS = ("world",)
@@ -61,11 +64,14 @@ class Explore(SapNavBehaviour):
         world = self.world
         previous = self.bb.get("frontier")
         seen_any = False
-        for tight in (False, True):
+        for tight, layer in ((False, False), (True, False), (True, True)):
             prev = previous
             while True:
                 skip = world.unreachable_frontiers_tight if tight else world.unreachable_frontiers
-                frontier = world.best_frontier(prev, exclude=skip)
+                if layer:
+                    frontier = world.best_frontier(prev, exclude=skip, tight_layer=True)
+                else:
+                    frontier = world.best_frontier(prev, exclude=skip)
                 if frontier is None:
                     break
                 seen_any = True

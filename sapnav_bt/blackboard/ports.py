@@ -78,8 +78,12 @@ class WorldPort(Protocol):
         """The candidate a detection in ``obs`` would fuse into (``None``: a new object)."""
         ...
 
-    def best_frontier(self, previous: int | None, exclude: Iterable[int] = ()) -> Frontier | None:
-        """The frontier to explore next (with hysteresis toward ``previous``)."""
+    def best_frontier(
+        self, previous: int | None, exclude: Iterable[int] = (), *, tight_layer: bool = False
+    ) -> Frontier | None:
+        """The frontier to explore next (with hysteresis toward ``previous``); with
+        ``tight_layer``, among the frontiers of the navigable layer without the safety
+        margin (the last resort before the map counts as explored)."""
         ...
 
     def mark_frontier_visited(self, frontier: Frontier) -> None:

@@ -92,6 +92,16 @@ class ObstacleMapConfig(_Section):
     fill_pockets_m2: float = Field(
         1.5, ge=0.0, description="unexplored pockets smaller than this (m²) count as explored"
     )
+    mark_collisions: bool = Field(
+        True,
+        description="a blocked forward move marks obstacle cells just in front of the agent "
+        "(SemExp's collision map), wider on repeated collisions at the same place",
+    )
+    tight_frontiers: bool = Field(
+        True,
+        description="when no frontier borders navigable space, look for frontiers on the "
+        "navigable layer without the safety margin before calling the map explored",
+    )
 
 
 class ValueMapConfig(_Section):

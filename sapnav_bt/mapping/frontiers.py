@@ -51,22 +51,27 @@ class FrontierTracker:
     grid growing.
     """
 
-    def __init__(self, match_radius_cells: int = 6) -> None:
+    def __init__(self, match_radius_cells: int = 6, first_id: int = 0) -> None:
         self.match_radius_cells = int(match_radius_cells)
-        self._next_id = 0
+        self.first_id = int(first_id)
+        """Ids start here (a second tracker over another layer keeps its ids apart)."""
+        self._next_id = self.first_id
         self._forget()
 
     def reset(self) -> None:
         """Forget previous frontiers and restart ids (new episode)."""
         self._forget()
-        self._next_id = 0
+        self._next_id = self.first_id
 
     def _forget(self) -> None:
         empty = np.zeros(0, dtype=np.int64)
         self._prev_ids, self._prev_r, self._prev_c = empty, empty, empty
 
-    def extract(self, maps: MapStack, min_cells: int) -> list[Frontier]:
-        """The frontiers of ``maps`` now (see the module docstring)."""
+    def extract(
+        self, maps: MapStack, min_cells: int, navigable: npt.NDArray[np.bool_] | None = None
+    ) -> list[Frontier]:
+        """The frontiers of ``maps`` now (see the module docstring); ``navigable`` replaces
+        the ``navigable`` layer (same shape), e.g. the one without the safety margin."""
         explored = maps[EXPLORED]
         spec = maps.spec
         rows_any = np.flatnonzero(explored.any(axis=1))
@@ -80,7 +85,7 @@ class FrontierTracker:
         c1 = min(int(cols_any[-1]) + 2, spec.cols)
         box = (slice(r0, r1), slice(c0, c1))
         e = explored[box]
-        nav = maps[NAVIGABLE][box]
+        nav = (maps[NAVIGABLE] if navigable is None else navigable)[box]
         unknown = ~(e | maps[OBSTACLE][box])
         touches = cv2.dilate(unknown.view(np.uint8), np.ones((3, 3), np.uint8)).view(np.bool_)
         front = e & nav & touches

@@ -297,6 +297,40 @@ class ObstacleMap:
         if small.any():
             win_exp |= small[labels]
 
+    def mark_collision(self, pose: Pose, ahead: float, half_width: float) -> int:
+        """Mark a blocked forward move: obstacle cells across the heading, ``ahead`` metres in
+        front of ``pose``, ``half_width`` metres to either side (0: one cell).
+
+        Depth can miss what stops the body: a door jamb brushed at the side of the footprint,
+        an edge closer than the camera's minimum depth. Without a mark the planner sends the
+        agent into the same spot again (one dev episode bumped a jamb 350 times). This is the
+        collision map of Chaplot et al.'s SemExp / Active Neural SLAM: a short line in front
+        of the agent, widened by the caller on repeated collisions at the same place. The
+        marks are ordinary obstacle cells (never cleared, like every obstacle here), and
+        ``navigable`` is recomputed around them. Returns the number of cells marked.
+        """
+        spec = self.maps.spec
+        res = spec.resolution
+        n = max(math.ceil(2.0 * half_width / res), 0) + 1
+        t = np.linspace(-half_width, half_width, n) if n > 1 else np.zeros(1)
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        xs = pose.x + ahead * c - t * s
+        ys = pose.y + ahead * s + t * c
+        m = 2.0 * (self._r_cells + 1) * res
+        self.maps.ensure_covers(
+            float(xs.min()) - m, float(ys.min()) - m, float(xs.max()) + m, float(ys.max()) + m
+        )
+        spec = self.maps.spec
+        rows, cols = self.maps.window(
+            float(xs.min()), float(ys.min()), float(xs.max()), float(ys.max())
+        )
+        rr, cc = spec.world_to_cell(xs, ys)
+        obstacle = self.maps[OBSTACLE]
+        fresh = int((~obstacle[rr, cc]).sum())
+        obstacle[rr, cc] = True
+        self._update_navigable(rows, cols)
+        return fresh
+
     def _update_navigable(self, rows: slice, cols: slice) -> tuple[slice, slice]:
         """Recompute ``navigable`` in the window grown by the agent radius; return that window."""
         spec = self.maps.spec

@@ -32,6 +32,10 @@ from .value_map import ValueMap
 
 log = logging.getLogger(__name__)
 
+TIGHT_FRONTIER_IDS = 1_000_000
+"""First id of a frontier on the navigable layer without the safety margin: apart from the
+ids of ordinary frontiers, so blacklists and goal memos keyed by id never mix the two."""
+
 
 @dataclass
 class StepTimings:
@@ -91,6 +95,8 @@ class WorldModel:
             mc.planner, config.agent.turn_angle_deg, config.agent.forward_step
         )
         self.frontier_tracker = FrontierTracker()
+        self.tight_frontier_tracker = FrontierTracker(first_id=TIGHT_FRONTIER_IDS)
+        """Frontiers on :meth:`tight_navigable` (ids from ``TIGHT_FRONTIER_IDS``)."""
         self._blacklist = Blacklist()
         self.version = 0
         self.plan_version = 0
@@ -110,11 +116,15 @@ class WorldModel:
         self.current_detections: dict[int, Detection] = {}
         self.timings = StepTimings()
         self._frontiers: list[Frontier] | None = None
+        self._tight_frontiers: list[Frontier] | None = None
         self._goal_memo: dict[Hashable, tuple[int, list[tuple[float, float]]]] = {}
         self._visited_frontiers: list[tuple[float, float]] = []
         self._unreachable_frontiers: set[int] = set()
         self._unreachable_tight: set[int] = set()
         self._tight: tuple[int, npt.NDArray[np.bool_]] | None = None
+        self._bump: tuple[float, float, int] | None = None
+        self.collision_cells = 0
+        """Obstacle cells marked by blocked forward moves (:meth:`_mark_collision`)."""
 
     def reset_goal(self) -> None:
         """Forget what belonged to the previous goal; keep the maps, candidates and rooms.
@@ -128,18 +138,21 @@ class WorldModel:
         self.last_path = None
         self._tick_path = None
         self.action_path = None
+        self._bump = None
         self._goal_memo = {}
         self._last_pose = None
         self._last_action = None
         self._plan_bumped_at = 0
         self.plan_version += 1  # the step counter restarts: force a replan
         self._frontiers = None
+        self._tight_frontiers = None
         self._unreachable_frontiers.clear()
         self._unreachable_tight.clear()
 
     def invalidate_frontiers(self) -> None:
         """Drop the cached frontier list (recomputed on the next :meth:`frontiers`)."""
         self._frontiers = None
+        self._tight_frontiers = None
 
     @property
     def cached_frontiers(self) -> list[Frontier] | None:
@@ -176,6 +189,10 @@ class WorldModel:
         )
         if blocked:
             self.collisions_seen += 1
+            if self.config.mapping.obstacles.mark_collisions:
+                self._mark_collision(obs.pose)
+        elif self._last_action == Action.MOVE_FORWARD:
+            self._bump = None  # moved: the next collision starts narrow again
         every = self.config.mapping.planner.replan_every
         if blocked or info.grew or obs.step - self._plan_bumped_at >= every:
             self.plan_version += 1
@@ -183,8 +200,36 @@ class WorldModel:
         self._last_pose = obs.pose
         self._last_action = None
         self._frontiers = None
+        self._tight_frontiers = None
         self.timings.phases = dict(info.timings_ms)
         return info
+
+    def _mark_collision(self, pose: Pose) -> None:
+        """A forward move was blocked at ``pose``: mark the spot in front of the body.
+
+        The line starts one cell wide just beyond the footprint and widens by a cell to each
+        side (up to the agent's radius) for every further collision at the same place
+        without a successful forward move in between (SemExp widens its collision mark the
+        same way): the agent may have brushed something at the side of its body.
+        """
+        res = self.maps.spec.resolution
+        bump = self._bump
+        if bump is not None and math.hypot(pose.x - bump[0], pose.y - bump[1]) < 2 * res:
+            count = bump[2] + 1
+        else:
+            count = 1
+        self._bump = (pose.x, pose.y, count)
+        radius = self.config.agent.radius
+        half = min((count - 1) * res, radius)
+        marked = self.obstacles.mark_collision(pose, radius + res, half)
+        self.collision_cells += marked
+        log.debug(
+            "blocked at %.2f,%.2f (collision %d here): %d obstacle cells marked",
+            pose.x,
+            pose.y,
+            count,
+            marked,
+        )
 
     def update_value(self, score: float, obs: Observation) -> None:
         """Paint an image–text score over the view cone."""
@@ -229,6 +274,26 @@ class WorldModel:
             self._frontiers = [f for f in fr if not self._visited(f.waypoint)]
         return self._frontiers
 
+    def tight_frontiers(self) -> list[Frontier]:
+        """Frontiers where :meth:`tight_navigable` (no safety margin) meets the unknown.
+
+        Asked only when :meth:`frontiers` has none left to pursue: a narrow gap (between a
+        dining table and a wall, say) can be explored and free yet lie entirely within the
+        margin, so no frontier borders the margin's navigable space although part of the
+        house beyond it was never seen. Empty when ``mapping.obstacles.tight_frontiers`` is
+        off.
+        """
+        if not self.config.mapping.obstacles.tight_frontiers:
+            return []
+        if self._tight_frontiers is None:
+            fr = self.tight_frontier_tracker.extract(
+                self.maps,
+                self.config.mapping.obstacles.frontier_min_cells,
+                navigable=self.tight_navigable(),
+            )
+            self._tight_frontiers = [f for f in fr if not self._visited(f.waypoint)]
+        return self._tight_frontiers
+
     def _visited(self, xy: tuple[float, float], radius: float = 0.3) -> bool:
         return any(math.hypot(xy[0] - a, xy[1] - b) < radius for a, b in self._visited_frontiers)
 
@@ -236,11 +301,16 @@ class WorldModel:
         """A frontier whose waypoint was reached without clearing it is not chosen again."""
         self._visited_frontiers.append(frontier.waypoint)
         self._frontiers = None
+        self._tight_frontiers = None
 
-    def best_frontier(self, previous: int | None, exclude: Iterable[int] = ()) -> Frontier | None:
-        """The frontier to pursue (value map + hysteresis), skipping ``exclude``."""
+    def best_frontier(
+        self, previous: int | None, exclude: Iterable[int] = (), *, tight_layer: bool = False
+    ) -> Frontier | None:
+        """The frontier to pursue (value map + hysteresis), skipping ``exclude``;
+        ``tight_layer``: among :meth:`tight_frontiers` instead."""
         skip = set(exclude)
-        pool = [f for f in self.frontiers() if f.id not in skip]
+        source = self.tight_frontiers() if tight_layer else self.frontiers()
+        pool = [f for f in source if f.id not in skip]
         if not pool:
             return None
         chosen = self.values.best_frontier([(f.id, f.waypoint) for f in pool], previous)

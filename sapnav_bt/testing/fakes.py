@@ -287,6 +287,7 @@ class FakeWorld:
         frontiers: Iterable[Frontier] = (),
         detections: Iterable[Sequence[int]] = (),
         matches: Iterable[int | BaseException | None] = (),
+        tight_frontiers: Iterable[Frontier] = (),
     ) -> None:
         self._objects = FakeObjects(candidates)
         self.matches: deque[int | BaseException | None] = deque(matches)
@@ -296,6 +297,8 @@ class FakeWorld:
         self.default_approach: list[XY] | None = list(approach) if approach is not None else None
         self.approach: dict[int, list[XY]] = {}
         self.frontier_pool: list[Frontier] = list(frontiers)
+        self.tight_frontier_pool: list[Frontier] = list(tight_frontiers)
+        """Frontiers offered only by ``best_frontier(..., tight_layer=True)``."""
         self.detection_ids: deque[list[int]] = deque(list(d) for d in detections)
         self.blacklisted: dict[int, str] = {}
         self.blacklist_calls: list[tuple[int, str]] = []
@@ -358,15 +361,19 @@ class FakeWorld:
         same = self._objects.candidates(detection.label)
         return same[0].id if same else None
 
-    def best_frontier(self, previous: int | None, exclude: Iterable[int] = ()) -> Frontier | None:
-        """``previous`` while it is eligible, else the first eligible frontier.
+    def best_frontier(
+        self, previous: int | None, exclude: Iterable[int] = (), *, tight_layer: bool = False
+    ) -> Frontier | None:
+        """``previous`` while it is eligible, else the first eligible frontier (of
+        ``tight_frontier_pool`` with ``tight_layer``).
 
         Like ``WorldModel.best_frontier``, only ``exclude`` (and visited frontiers) are
         skipped: a leaf must pass ``unreachable_frontiers`` itself.
         """
         self.calls.append("best_frontier")
         skip = set(exclude)
-        pool = [f for f in self.frontier_pool if f.id not in skip]
+        source = self.tight_frontier_pool if tight_layer else self.frontier_pool
+        pool = [f for f in source if f.id not in skip]
         for f in pool:
             if f.id == previous:
                 return f
@@ -377,6 +384,7 @@ class FakeWorld:
         self.calls.append("mark_frontier_visited")
         self.visited_frontiers.append(frontier)
         self.frontier_pool = [f for f in self.frontier_pool if f.id != frontier.id]
+        self.tight_frontier_pool = [f for f in self.tight_frontier_pool if f.id != frontier.id]
 
     @property
     def unreachable_frontiers(self) -> frozenset[int]:

@@ -71,3 +71,63 @@ def test_the_dev_episode_that_ended_after_the_panorama_now_explores() -> None:
     with NavAgent("vlfm", make_sim_suite("realistic"), env.intrinsics, cfg) as agent:
         r = run_episode(env, agent, ep)
     assert r.steps > 13 and r.diagnostics.get("stop_reason") != "nothing left to explore"
+
+
+def test_frontiers_of_the_layer_without_the_margin_come_last() -> None:
+    """No ordinary frontier at all, but one on the navigable layer without the margin (a
+    seen-free gap narrower than the margin's clearance): explored, planned without the
+    margin, before giving up."""
+    world = FakeWorld(
+        tight_frontiers=[make_frontier(1_000_001, (0.0, 3.0))], moves=[Action.MOVE_FORWARD]
+    )
+    with _explore(world) as h:
+        assert h.tick() == Status.RUNNING and h.action == Action.MOVE_FORWARD
+        assert h.get("frontier") == 1_000_001
+        (call,) = world.step_calls
+        assert call.tight and call.goal_key == ("frontier-tight", 1_000_001)
+
+
+def test_an_ordinary_frontier_is_always_preferred_to_one_without_the_margin() -> None:
+    world = FakeWorld(
+        frontiers=[make_frontier(2)],
+        tight_frontiers=[make_frontier(1_000_001, (0.0, 3.0))],
+        moves=[Action.TURN_RIGHT],
+    )
+    with _explore(world) as h:
+        assert h.tick() == Status.RUNNING and h.get("frontier") == 2
+        assert not any(c.tight for c in world.step_calls)
+
+
+@pytest.mark.slow
+def test_the_dev_episode_that_bumped_a_door_jamb_for_400_steps_now_goes_through() -> None:
+    """house-100-scene-000: the vlfm agent pressed against the jamb of door_7 (a corner its
+    depth never showed) from step ~60 to the 500-step budget (path 2.25 m). With blocked
+    moves marked in the map it goes round and finds a box."""
+    from sapnav_bt.core.config import SapNavConfig
+    from sapnav_bt.core.types import Episode
+    from sapnav_bt.eval.runner import run_episode
+    from sapnav_bt.perception.sim.factory import make_sim_suite
+    from sapnav_bt.sim.env import SimEnv
+    from sapnav_bt.trees.agent import NavAgent
+
+    lines = (ROOT / "results" / "dev" / "episodes.jsonl").read_text().splitlines()
+    ep = next(
+        Episode.model_validate(json.loads(x))
+        for x in lines
+        if json.loads(x)["episode_id"] == "house-100-scene-000"
+    )
+    results = {}
+    for mark in (False, True):
+        cfg = SapNavConfig.from_dict(
+            {
+                "camera": {"width": 320, "height": 240},
+                "mapping": {"obstacles": {"mark_collisions": mark}},
+            }
+        )
+        env = SimEnv(cfg)
+        with NavAgent("vlfm", make_sim_suite("realistic"), env.intrinsics, cfg) as agent:
+            results[mark] = (run_episode(env, agent, ep), agent.world)
+    before, _ = results[False]
+    after, world = results[True]
+    assert before.steps == 500 and before.path_length < 3.0  # the defect, reproduced
+    assert after.success and after.steps < 200 and world.collision_cells > 0
