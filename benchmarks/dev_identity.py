@@ -8,6 +8,7 @@ suite label excepted)::
 
     python benchmarks/dev_identity.py --per-level 6 --workers 2
     python benchmarks/dev_identity.py --all --workers 2      # the whole dev suite
+    python benchmarks/dev_identity.py --config off.yaml     # with a later change switched off
 
 Exit status 0 when every record matches, 1 otherwise (the differing fields are printed).
 """
@@ -62,6 +63,12 @@ def main() -> int:
     p.add_argument("--all", action="store_true", help="the whole suite")
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--out", default=None, help="bench output folder (default: a temp folder)")
+    p.add_argument(
+        "--config",
+        default=None,
+        help="SapNavConfig YAML merged over the suite's camera (e.g. a later default switched "
+        "off, to show the old records still come back with it)",
+    )
     a = p.parse_args()
     ref = Path(a.reference)
     records = _load(ref / "results.jsonl")
@@ -80,6 +87,16 @@ def main() -> int:
         cfg = out / "camera.yaml"
         cam = suite["camera"]
         cfg.write_text(f"camera:\n  width: {cam['width']}\n  height: {cam['height']}\n")
+        extra = ["--config", str(cfg)]
+    if a.config:
+        import yaml
+
+        merged = yaml.safe_load(Path(a.config).read_text()) or {}
+        if "camera" in suite:
+            cam = suite["camera"]
+            merged.setdefault("camera", {}).update(width=cam["width"], height=cam["height"])
+        cfg = out / "config.yaml"
+        cfg.write_text(yaml.safe_dump(merged))
         extra = ["--config", str(cfg)]
     cmd = [
         sys.executable,

@@ -95,7 +95,9 @@ def path_waypoint(
     waypoints: Sequence[tuple[float, float]], lookahead: float, min_m: float = 0.05
 ) -> Pose | None:
     """The goal of a path-following step: up to ``lookahead`` metres along the path's first
-    segment, heading along it; ``None`` when that segment is shorter than ``min_m``.
+    segment, heading along it; ``None`` when that segment is shorter than ``min_m`` (the
+    robot env passes one forward step: a goal closer than that could count as reached
+    without moving, and the same short segment would come back every tick).
 
     The planner's waypoints are corners of a shortcut path whose straight segments it
     checked against the map, so the first segment (from the robot's own position) is free;
@@ -545,7 +547,9 @@ class RobotEnv:
         if m.waypoint_target == "path" and self.waypoint_source is not None:
             path = self.waypoint_source()
             if path is not None:
-                goal_pose = path_waypoint(path, m.waypoint_lookahead_m)
+                # a first segment shorter than one step would be a goal Nav2 calls reached
+                # where the robot stands (its goal tolerance): the action's pose instead
+                goal_pose = path_waypoint(path, m.waypoint_lookahead_m, min_m=m.forward_step_m)
         if goal_pose is None:
             goal_pose = target_pose(self._last_obs.pose, action, m.forward_step_m, m.turn_angle)
         else:
