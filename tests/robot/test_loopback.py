@@ -93,9 +93,7 @@ def test_waypoint_mode_sends_the_planners_next_waypoints_and_succeeds_like_the_d
     """``waypoint_target: path`` (the default): a path step becomes a NavigateToPose goal on
     the path's first straight segment, up to ``waypoint_lookahead_m`` ahead, so the robot
     covers the way in fewer, longer moves; the episode ends with the same success."""
-    server, env = bridge(
-        profile_for(mode="waypoint", waypoint_lookahead_m=1.0, bridge={"transport": transport})
-    )
+    server, env = bridge(profile_for(mode="waypoint", bridge={"transport": transport}))
     result, actions = run_through(server, env)
     assert result.error is None, result.error
     sim = _sim_result(server)
@@ -107,8 +105,9 @@ def test_waypoint_mode_sends_the_planners_next_waypoints_and_succeeds_like_the_d
         for (_, g, _), p in zip(server.goals, server.goal_starts, strict=True)
     ]
     assert max(reaches) > 0.5  # … farther than one 0.25 m step
-    assert max(reaches) <= 1.0 + 1e-6  # never past the lookahead
-    assert len(actions) < direct.result.steps  # fewer ticks for the same way
+    assert max(reaches) <= env.profile.motion.waypoint_lookahead_m + 1e-6  # never past it
+    # fewer ticks for the same way (a goal "reached" without moving once made it 500 ticks)
+    assert len(actions) < direct.result.steps
     assert _settled(server)[-1][1:] == (0.0, 0.0)
 
 
