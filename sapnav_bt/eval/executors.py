@@ -25,7 +25,7 @@ from collections import OrderedDict
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass
-from typing import Any, Protocol, TypeVar
+from typing import Any, Protocol, TypeVar, cast
 
 from ..core.config import SapNavConfig
 from ..core.errors import SapNavError
@@ -328,16 +328,105 @@ class LocalExecutor:
         """Nothing to release (the pool lives only inside ``map_unordered``)."""
 
 
+@dataclass(frozen=True)
+class Placement:
+    """Where a Ray task ran: the node, the host, the worker process and the sapnav-bt it
+    imported (its version and the folder of its ``sapnav_bt`` package)."""
+
+    node_id: str
+    host: str
+    pid: int
+    version: str
+    package: str
+
+
+def _ray_call(fn: Callable[[T], R], task: T, version: str) -> tuple[R | None, Placement]:
+    """The body of every Ray task: ``fn(task)`` and where it ran.
+
+    Runs on a cluster node, importing that node's sapnav-bt.  A node whose sapnav-bt version
+    is not the driver's ``version`` does not run the task (its records could differ); the
+    driver sees the mismatch in the :class:`Placement` and stops.
+    """
+    import socket
+
+    import ray  # type: ignore[import-not-found,unused-ignore]
+
+    from .._version import __version__ as node_version
+
+    where = Placement(
+        node_id=str(ray.get_runtime_context().get_node_id()),
+        host=socket.gethostname(),
+        pid=os.getpid(),
+        version=node_version,
+        package=os.path.dirname(os.path.dirname(os.path.abspath(__file__))),  # sapnav_bt/
+    )
+    if where.version != version:
+        return None, where
+    limit_threads()  # Ray sets OMP_NUM_THREADS to the task's CPUs; OpenCV / torch too
+    return fn(task), where
+
+
+def wait_for_head(address: str, timeout_s: float) -> None:
+    """Wait until something accepts connections at a ``host:port`` or ``ray://host:port``
+    address; raise :class:`SapNavError` after ``timeout_s``.
+
+    ``ray.init`` retries an address where no head runs for minutes, logging warnings; this
+    fails within ``timeout_s`` with a message that says what to check.  Addresses without a
+    port (``auto``, ``local``) are left to Ray.
+    """
+    import socket
+
+    target = address.removeprefix("ray://")
+    host, _, port = target.rpartition(":")
+    if not host or not port.isdigit():
+        return
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            socket.create_connection((host, int(port)), timeout=2.0).close()
+            return
+        except OSError as exc:
+            if time.monotonic() >= deadline:
+                raise SapNavError(
+                    f"no Ray head answers at {address} after {timeout_s:.0f} s ({exc}): start "
+                    f"one there (ray start --head --port {port}) or check --address"
+                ) from exc
+            time.sleep(0.5)
+
+
 class RayExecutor:
     """Runs tasks as Ray tasks on a local or remote Ray cluster (extra ``dist``).
 
     ``address=None`` starts (or joins) a local Ray instance; ``"auto"`` joins the cluster this
-    machine belongs to; ``"ray://host:10001"`` connects a client.  ``init_kwargs`` go to
-    ``ray.init`` (e.g. ``num_cpus=1, include_dashboard=False``).  Ray is imported lazily, so the
-    rest of the package works without it.
+    machine belongs to; ``"host:6379"`` joins the cluster of that head node; ``"ray://host:10001"``
+    connects a client.  ``init_kwargs`` go to ``ray.init`` (e.g. ``num_cpus=1,
+    include_dashboard=False``).  Ray is imported lazily, so the rest of the package works
+    without it.
+
+    * Each task asks for one CPU; at most ``2 ×`` the cluster's CPUs are in flight (re-read
+      every ``RESIZE_S`` seconds, so nodes that join later get work), and tasks are submitted
+      as earlier ones finish, so a long task list never sits in Ray's queues all at once.
+    * A task lost with its worker or node (killed, out of memory, the node died) is retried
+      by Ray on another node up to ``max_retries`` times, then yields ``on_error(task, exc)``;
+      exceptions raised by ``fn`` itself are not retried (``run_task`` never raises).
+    * Every task checks the sapnav-bt version its node imports; a node with another version
+      stops the run with :class:`SapNavError` before it runs anything (install the same
+      sapnav-bt on every node).
+    * ``placements`` lists, in completion order, where each finished task ran; the end of
+      each ``map_unordered`` logs the tasks per node.
+    * ``connect_timeout_s`` bounds the wait for a ``host:port`` head (:func:`wait_for_head`).
     """
 
-    def __init__(self, address: str | None = None, **init_kwargs: Any) -> None:
+    RESIZE_S = 10.0
+
+    def __init__(
+        self,
+        address: str | None = None,
+        *,
+        max_retries: int = 3,
+        connect_timeout_s: float = 60.0,
+        **init_kwargs: Any,
+    ) -> None:
         try:
             import ray  # type: ignore[import-not-found,unused-ignore]
         except ImportError as exc:
@@ -345,11 +434,22 @@ class RayExecutor:
                 "the ray executor needs Ray: pip install 'sapnav-bt[dist]' "
                 "(or pip install 'ray[default]')"
             ) from exc
+        if max_retries < 0:
+            raise SapNavError(f"max_retries must be >= 0, got {max_retries}")
         self._ray: Any = ray
         self._started = False
+        self.max_retries = max_retries
+        self.placements: list[Placement] = []
         if not ray.is_initialized():
+            if address is not None:
+                wait_for_head(address, connect_timeout_s)
+            init_kwargs.setdefault("logging_level", logging.WARNING)
             ray.init(address=address, **init_kwargs)
             self._started = True
+
+    def _in_flight_limit(self) -> int:
+        cpus = self._ray.cluster_resources().get("CPU", 1)
+        return max(2, 2 * int(cpus))
 
     def map_unordered(
         self,
@@ -358,20 +458,66 @@ class RayExecutor:
         on_error: ErrorHandler[T, R] | None = None,
     ) -> Iterator[R]:
         """``fn(task)`` for each task as a Ray task, in completion order."""
+        from .._version import __version__
+
         ray = self._ray
-        remote = ray.remote(fn)
-        refs: dict[Any, T] = {remote.remote(task): task for task in tasks}
-        while refs:
-            done, _ = ray.wait(list(refs), num_returns=1)
-            for ref in done:
-                task = refs.pop(ref)
-                try:
-                    yield ray.get(ref)
-                except Exception as exc:
-                    if on_error is None:
-                        raise
-                    log.error("ray task failed: %s", exc)
-                    yield on_error(task, exc)
+        remote = ray.remote(_ray_call).options(num_cpus=1, max_retries=self.max_retries)
+        pending: dict[Any, T] = {}
+        it = iter(tasks)
+        exhausted = False
+        limit, resized = self._in_flight_limit(), time.monotonic()
+        first = len(self.placements)
+        try:
+            while True:
+                if time.monotonic() - resized > self.RESIZE_S:
+                    limit, resized = self._in_flight_limit(), time.monotonic()
+                while not exhausted and len(pending) < limit:
+                    try:
+                        task = next(it)
+                    except StopIteration:
+                        exhausted = True
+                        break
+                    pending[remote.remote(fn, task, __version__)] = task
+                if not pending:
+                    break
+                done, _ = ray.wait(list(pending), num_returns=1)
+                for ref in done:
+                    task = pending.pop(ref)
+                    try:
+                        result, where = ray.get(ref)
+                    except Exception as exc:
+                        if on_error is None:
+                            raise
+                        log.error("ray task failed: %s", exc)
+                        yield on_error(task, exc)
+                        continue
+                    if where.version != __version__:
+                        raise SapNavError(
+                            f"Ray node {where.node_id[:12]} on {where.host} runs sapnav-bt "
+                            f"{where.version} (from {where.package}), this driver "
+                            f"{__version__}: install the same sapnav-bt version on every node"
+                        )
+                    self.placements.append(where)
+                    yield cast(R, result)  # a node of the driver's version ran fn
+        finally:
+            for ref in pending:  # an interrupted run leaves no task running on the cluster
+                with contextlib.suppress(Exception):
+                    ray.cancel(ref, force=True)
+            self._log_placements(self.placements[first:])
+
+    @staticmethod
+    def _log_placements(placements: Sequence[Placement]) -> None:
+        if not placements:
+            return
+        per_node: dict[tuple[str, str], int] = {}
+        for p in placements:
+            per_node[(p.node_id, p.host)] = per_node.get((p.node_id, p.host), 0) + 1
+        log.info(
+            "ray: %d task(s) on %d node(s): %s",
+            len(placements),
+            len(per_node),
+            ", ".join(f"{n[:8]} ({h}) {c}" for (n, h), c in per_node.items()),
+        )
 
     def close(self) -> None:
         """Shut Ray down if this executor started it."""
