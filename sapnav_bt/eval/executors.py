@@ -447,9 +447,12 @@ class RayExecutor:
             ray.init(address=address, **init_kwargs)
             self._started = True
 
+    def cluster_cpus(self) -> int:
+        """The CPUs of the cluster's alive nodes now (at least 1)."""
+        return max(1, int(self._ray.cluster_resources().get("CPU", 1)))
+
     def _in_flight_limit(self) -> int:
-        cpus = self._ray.cluster_resources().get("CPU", 1)
-        return max(2, 2 * int(cpus))
+        return max(2, 2 * self.cluster_cpus())
 
     def map_unordered(
         self,
