@@ -24,6 +24,7 @@ import importlib.util
 import json
 import logging
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -70,7 +71,7 @@ class RayNode:
 
     def __init__(self, name: str, args: list[str], temp_dir: Path) -> None:
         self.name = name
-        self.log_path = temp_dir.parent / f"{temp_dir.name}-{name}.log"
+        self.log_path = temp_dir / f"{name}.log"
         env = dict(os.environ)
         # the node's workers import this checkout's sapnav_bt, not another installed copy
         env["PYTHONPATH"] = os.pathsep.join(p for p in (str(ROOT), env.get("PYTHONPATH", "")) if p)
@@ -252,6 +253,7 @@ def cluster() -> Iterator[tuple[Cluster, list[str]]]:
         yield c, ids
     finally:
         c.stop()
+        shutil.rmtree(temp_dir, ignore_errors=True)  # Ray's session folder and the node logs
 
 
 @pytest.fixture(scope="module")
