@@ -13,6 +13,7 @@ import pytest
 
 from sapnav_bt.core.config import SapNavConfig
 from sapnav_bt.core.types import Action, Granularity
+from sapnav_bt.eval.metrics import episode_result_from_env
 from sapnav_bt.perception.sim.factory import make_sim_suite
 from sapnav_bt.sim.env import SimEnv
 from sapnav_bt.sim.episodes import generate_episodes
@@ -25,8 +26,9 @@ FIRST_UNSEEN_HOUSE = 2000
 
 def stops_in_start_room(seed: int, tree: str = "sapnav") -> tuple[bool, str]:
     """Run one scene-level episode of house ``seed`` until the agent leaves its start room
-    (False) or stops first (True, with the agent's stop reason). A one-room house never
-    counts as stopping early."""
+    (False) or stops first (True, with the agent's stop reason). A one-room house, and a
+    STOP that succeeds (the target seen and reached from the start room, as in house 2009
+    once blocked moves mark the map), never count as stopping early."""
     house = generate_house(seed)
     episode = generate_episodes(house, 1, seed=seed, config=CFG, levels=[Granularity.SCENE])[0]
     env = SimEnv(CFG)
@@ -41,9 +43,11 @@ def stops_in_start_room(seed: int, tree: str = "sapnav") -> tuple[bool, str]:
         if here is not None and here.id != start.id:
             return False, f"left {start.id} at step {env.steps}"
         action = agent.act(obs)
-        if action == Action.STOP:
-            return True, f"step {env.steps}: {agent.blackboard_value('stop_reason')}"
         obs = env.step(action)
+        if action == Action.STOP:
+            if episode_result_from_env(env, episode).success:
+                return False, "found the target from its start room"  # stopping there is right
+            return True, f"step {env.steps}: {agent.blackboard_value('stop_reason')}"
     return True, f"budget ran out in {start.id}"
 
 
