@@ -500,9 +500,13 @@ class _Rays:
         if cols.size == 0:
             return
         # from here on only the rays that may be blocked: (ni_max, len(cols)), compacted
-        # again after each single pass (two buffers in turn: take cannot write in place)
+        # again after each single pass (two buffers in turn: take cannot write in place);
+        # not worth a copy when most rays are left
         buf = ["top_a", "top_b"]
-        top = np.take(top, cols, axis=1, out=ws.get(buf[0], (ni_max, cols.size), np.float32))
+        if 2 * cols.size < top.shape[1]:
+            top = np.take(top, cols, axis=1, out=ws.get(buf[0], (ni_max, cols.size), np.float32))
+        else:
+            cols = np.arange(top.shape[1])
         rank = np.arange(1, ni_max + 1, dtype=np.int8 if ni_max < 127 else np.int32)[:, None]
         for last_only in [True] * _SINGLE_PASSES + [False]:
             todo = np.greater_equal(top, 0, out=ws.get("todo", top.shape, np.bool_))
