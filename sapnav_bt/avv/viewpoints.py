@@ -381,9 +381,10 @@ class _Scratch(threading.local):
 
     Why: the chunked tests need a dozen arrays of up to ``chunk_samples`` elements per
     chunk.  Fresh ones each time made the C library hand memory back to the system and
-    fault it in again, several hundred page faults per call — a third of the call's time
-    on the development machine.  Arrays only grow; a view of the requested size is handed
-    out, so two names never share memory.
+    fault it in again, several hundred page faults per call — up to a third of the time
+    on the development machine.  Arrays only grow (a few MB per thread for the benchmark's
+    24 000 rays); a view of the requested size is handed out, so two names never share
+    memory, and no call reads what an earlier one left in them.
     """
 
     def __init__(self) -> None:
