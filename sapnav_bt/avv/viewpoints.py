@@ -518,7 +518,7 @@ class _Rays:
                 best = ranked.max(axis=0)
                 sel = np.flatnonzero(best)
                 row = best[sel].astype(np.int64) - 1
-                top[row, sel] = -1.0  # done
+                np.put(top, row * cols.size + sel, -1.0)  # done: top[row, sel], but faster
             else:
                 flat = np.flatnonzero(todo)
                 # row = flat // n exactly: (flat + ½) / n is never within rounding of an integer
