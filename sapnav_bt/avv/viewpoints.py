@@ -223,9 +223,10 @@ def visibility_scores(
     ``max(D · K / a, D · K / b)`` (``a``, ``b``: its first and last sample; float32
     multiplication is monotone), so an interval whose bound is below the target's slope is
     skipped.  On the agent's maps most rays of a selection keep no interval at all (open
-    floor between viewpoint and object).  The others are tested an interval at a time: the
-    last that may block (nearest the target, where self-occlusion happens), twice, then
-    all that are left of the rays still open.  Rays of at most ``2 · L`` samples are tested
+    floor between viewpoint and object).  The others are tested one interval per ray per
+    round (``_SINGLE_PASSES`` = 2 rounds, each time the last interval left that may block:
+    nearest the target, where self-occlusion happens), then all intervals left of the rays
+    still open.  Rays of at most ``2 · L`` samples are tested
     whole.  Work is done in chunks of about ``chunk_samples`` samples, in scratch arrays
     kept between calls (:class:`_Scratch`).
     """
