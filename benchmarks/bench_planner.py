@@ -73,6 +73,37 @@ def navigable_of(spec: GridSpec, obstacle: Bool, explored: Bool) -> Bool:
     return out
 
 
+def generated_map(
+    seed: int, explored_radius: float | None = None
+) -> tuple[GridSpec, Bool, Bool, Bool, Bool]:
+    """``(spec, obstacle, explored, navigable, free)`` of a generated house (``sim``).
+
+    ``free`` is the simulator's free floor.  With ``explored_radius`` the agent has seen
+    only the disc of that radius around a navigable cell near the house's centre: obstacles
+    are known there only (unexplored space beyond is traversable at ``unknown_cost``), as on
+    the agent's own map; without it the whole house is explored.  ``navigable`` keeps the
+    agent's radius plus the default 0.07 m safety margin from known obstacles.
+    """
+    from sapnav_bt.sim.generator import generate_house
+    from sapnav_bt.sim.navgrid import NavGrid
+    from sapnav_bt.sim.raster import rasterize_cached
+
+    grid = NavGrid.from_raster(rasterize_cached(generate_house(seed)), agent_radius=RADIUS)
+    spec, free = grid.spec, grid.free
+    if explored_radius is None:
+        explored = np.ones(spec.shape, dtype=bool)
+    else:
+        cells = np.argwhere(grid.navigable)
+        centre = cells.mean(axis=0)
+        r, c = cells[int(np.argmin(((cells - centre) ** 2).sum(axis=1)))]
+        rr, cc = np.mgrid[0 : spec.rows, 0 : spec.cols]
+        explored = np.hypot(rr - r, cc - c) * spec.resolution <= explored_radius
+    obstacle = ~free & explored
+    clearance = ndimage.distance_transform_edt(~obstacle) * spec.resolution
+    navigable = explored & ~obstacle & (clearance > RADIUS + 0.07)
+    return spec, obstacle, explored, navigable, free
+
+
 def random_cells(
     nav: Bool, spec: GridSpec, n: int, rng: np.random.Generator
 ) -> list[tuple[float, float]]:

@@ -133,6 +133,16 @@ class _Field:
     in_goal_region: bool  # False when the seeds were snapped next to an untraversable goal
     narrow: float  # travel-time band the wave was limited to (0 = whole window)
     next_cell: dict[int, int] = field(default_factory=dict)  # memoised descent steps
+    res: float = 0.0  # cell size (m), to complete a partial field
+    traversable: BoolArray | None = None  # where the wave may go (to complete a partial field)
+    # A *partial* field holds only the first part of the wave (travel cost <= ``bound`` on a
+    # crop of the window), a prefix of the full wave's computation: its finite values are
+    # the full field's, bit for bit.  ``unsure`` marks the traversable cells it leaves at inf
+    # (beyond the bound, or unreachable: the full wave would tell); a query that reads one
+    # completes the field first (``Planner._complete``).  None once complete.
+    unsure: BoolArray | None = None
+    bound: float = 0.0  # the partial wave's band (0 when complete)
+    unsure_near: BoolArray | None = None  # ``unsure`` grown by one cell, made on first use
 
 
 class Planner:
@@ -152,6 +162,15 @@ class Planner:
     * ``narrow_factor``: the first wave is limited to ``narrow_factor`` times the straight
       line's cost (unknown or blocked samples weighted by ``unknown_cost``) + 1 m of travel
       cost, then redone on the whole window if the start was not reached (1.5).
+    * ``bound_factor``, ``bound_margin_m``: a speed-up that changes no result.  The wave is
+      first run only up to ``bound_factor`` x the straight line's cost (blocked samples
+      counted as known space) + ``bound_margin_m`` of travel cost (when that is below the
+      band above), on the
+      part of the window that cost can reach.  That is the first part of the same
+      computation, so every value it yields is the full wave's, bit for bit; a query that
+      needs a value beyond it (a start or a descent step past the bound, a start the first
+      part does not reach) runs the full wave first (1.4, 1.0 m; ``bound_factor=0`` turns
+      it off).
     """
 
     def __init__(
@@ -165,6 +184,8 @@ class Planner:
         cache_size: int = 4,
         fmm_order: int = 1,
         narrow_factor: float = 1.5,
+        bound_factor: float = 1.4,
+        bound_margin_m: float = 1.0,
     ) -> None:
         if not agent_radius >= 0.0:
             raise InputError(f"must be >= 0, got {agent_radius}", field="agent_radius")
@@ -172,6 +193,11 @@ class Planner:
             raise InputError(f"must be 1 or 2, got {fmm_order}", field="fmm_order")
         if cache_size < 0:
             raise InputError(f"must be >= 0, got {cache_size}", field="cache_size")
+        if not (bound_factor >= 0.0 and bound_margin_m >= 0.0):
+            raise InputError(
+                f"must be >= 0, got {bound_factor}, {bound_margin_m}",
+                field="bound_factor, bound_margin_m",
+            )
         self.config = config
         self.agent_radius = float(agent_radius)
         self.window_margin_m = float(window_margin_m)
@@ -180,11 +206,14 @@ class Planner:
         self.cache_size = int(cache_size)
         self.fmm_order = int(fmm_order)
         self.narrow_factor = float(narrow_factor)
+        self.bound_factor = float(bound_factor)
+        self.bound_margin_m = float(bound_margin_m)
         self._cache: OrderedDict[tuple[object, ...], _Field] = OrderedDict()
         self._kernels: dict[float, npt.NDArray[np.uint8]] = {}
         self.cache_hits = 0
         self.cache_misses = 0
         self.fmm_runs = 0
+        self.completions = 0  # partial fields that a query had to complete
 
     # -- public API ----------------------------------------------------------------------
     def plan(
@@ -457,18 +486,46 @@ class Planner:
         lc = np.linspace(scol - c0, seed_c[k], n_s).round().astype(np.int64)
         inside = (lr >= 0) & (lr < nav.shape[0]) & (lc >= 0) & (lc < nav.shape[1])
         line = slowness[lr[inside], lc[inside]] if inside.any() else np.ones(1)
-        line_slow = float(np.where(np.isfinite(line), line, self.config.unknown_cost).mean())
+        finite = np.isfinite(line)
+        line_slow = float(np.where(finite, line, self.config.unknown_cost).mean())
         narrow = self.narrow_factor * line_slow * d_min + 1.0
-        phi = np.where(seeds, -1.0, 1.0)
-        speed = np.where(traversable, 1.0 / slowness, 1.0)
         fld: _Field | None = None
         for band in (narrow, 0.0):
-            cost = self._fmm(phi, speed, ~traversable, res, band)
-            cost[seeds] = 0.0
-            fld = _Field(r0, c0, cost, slowness, seeds, labels, in_region, band)
+            fld = None
+            if band == narrow:
+                # the straight line's cost with blocked samples as known space: walls on
+                # the way mean a detour, not unknown space
+                line_free = float(np.where(finite, line, 1.0).mean())
+                bound = self.bound_factor * line_free * d_min + self.bound_margin_m
+                if self.bound_factor > 0.0 and bound < narrow:
+                    fld = self._partial(
+                        (r0, c0), slowness, traversable, seeds, labels, in_region, res, band, bound
+                    )
+            if fld is None:
+                cost = self._fmm(
+                    np.where(seeds, -1.0, 1.0),
+                    np.where(traversable, 1.0 / slowness, 1.0),
+                    ~traversable,
+                    res,
+                    band,
+                )
+                cost[seeds] = 0.0
+                fld = _Field(
+                    r0,
+                    c0,
+                    cost,
+                    slowness,
+                    seeds,
+                    labels,
+                    in_region,
+                    band,
+                    res=res,
+                    traversable=traversable,
+                )
             if self._start_cell(fld, spec, sx, sy) is not None:
                 break
-            if not np.isinf(cost[traversable]).any():
+            self._complete(fld)  # what follows reads the whole band
+            if not np.isinf(fld.cost[traversable]).any():
                 break  # the band already covered everything reachable
         assert fld is not None
         if self._start_cell(fld, spec, sx, sy) is not None:
@@ -495,6 +552,110 @@ class Planner:
             or (c1 < spec.cols and reached[:, -1].any())
         )
         return None, why, cut_off
+
+    def _partial(
+        self,
+        origin: tuple[int, int],
+        slowness: F64Array,
+        traversable: BoolArray,
+        seeds: BoolArray,
+        labels: npt.NDArray[np.int32],
+        in_region: bool,
+        res: float,
+        band: float,
+        bound: float,
+    ) -> _Field | None:
+        """The first part of the ``band`` wave: travel cost up to ``bound`` (a partial field).
+
+        scikit-fmm freezes cells in order of travel cost and stops at the first one above
+        its band, so the wave with band ``bound`` is the start of the wave with the larger
+        band, step for step, and leaves out only what comes later.  It runs on a crop of the
+        window: the seeds' box plus ``bound`` (no cell farther than that from every seed costs
+        less, speeds being at most 1).  Cells outside the crop take part in the wave only
+        through a frozen cell on the crop's edge, so when the wave froze none there the crop
+        ran the same steps as the whole window; otherwise this returns None (the caller
+        computes the full field).
+        """
+        rows, cols = traversable.shape
+        seed_r, seed_c = np.nonzero(seeds)
+        m = math.ceil(bound / res) + 2
+        a, b = max(int(seed_r.min()) - m, 0), min(int(seed_r.max()) + m + 1, rows)
+        c, d = max(int(seed_c.min()) - m, 0), min(int(seed_c.max()) + m + 1, cols)
+        trav = traversable[a:b, c:d]
+        sub = self._fmm(
+            np.where(seeds[a:b, c:d], -1.0, 1.0),
+            np.where(trav, 1.0 / slowness[a:b, c:d], 1.0),
+            ~trav,
+            res,
+            bound,
+        )
+        fin = np.isfinite(sub)
+        if (
+            (a > 0 and fin[0].any())
+            or (b < rows and fin[-1].any())
+            or (c > 0 and fin[:, 0].any())
+            or (d < cols and fin[:, -1].any())
+        ):
+            log.debug("bounded wave reached its crop's edge; computing the full field")
+            return None
+        cost = np.full((rows, cols), np.inf)
+        cost[a:b, c:d] = sub
+        cost[seeds] = 0.0
+        r0, c0 = origin
+        return _Field(
+            r0,
+            c0,
+            cost,
+            slowness,
+            seeds,
+            labels,
+            in_region,
+            band,
+            res=res,
+            traversable=traversable,
+            unsure=traversable & np.isinf(cost),
+            bound=bound,
+        )
+
+    def _complete(self, fld: _Field) -> None:
+        """Replace a partial field's values by the full wave's (no-op on a complete field).
+
+        The inputs are rebuilt from the field exactly as ``_wave`` built them, so the values
+        are those the full wave would have given in the first place.
+        """
+        if fld.unsure is None:
+            return
+        trav = fld.traversable
+        assert trav is not None
+        cost = self._fmm(
+            np.where(fld.seeds, -1.0, 1.0),
+            np.where(trav, 1.0 / fld.slowness, 1.0),
+            ~trav,
+            fld.res,
+            fld.narrow,
+        )
+        cost[fld.seeds] = 0.0
+        fld.cost = cost
+        fld.unsure = None
+        fld.unsure_near = None
+        fld.bound = 0.0
+        fld.next_cell.clear()
+        self.completions += 1
+        log.debug("partial cost field completed (band %.1f)", fld.narrow)
+
+    @staticmethod
+    def _reads_unsure(fld: _Field, cells: Sequence[int]) -> bool:
+        """Whether a descent through ``cells`` read a value a partial field does not hold.
+
+        The descent reads the 8 neighbours of every cell it passes (slopes, corner checks);
+        each must be a cell the partial wave froze or one no wave reaches (untraversable).
+        """
+        if fld.unsure is None:
+            return False
+        if fld.unsure_near is None:  # unsure cells grown by one cell (8-neighbourhood)
+            grown = cv2.dilate(fld.unsure.view(np.uint8), np.ones((3, 3), np.uint8))
+            fld.unsure_near = grown.view(np.bool_)
+        return bool(fld.unsure_near.ravel()[np.asarray(cells, dtype=np.int64)].any())
 
     def _fmm(
         self, phi: F64Array, speed: F64Array, mask: BoolArray, res: float, narrow: float
@@ -592,19 +753,30 @@ class Planner:
         return seeds, new_labels
 
     def _start_cell(self, fld: _Field, spec: GridSpec, sx: float, sy: float) -> int | None:
-        """Flat window index of the cell the descent starts from, or None if unreachable."""
+        """Flat window index of the cell the descent starts from, or None if unreachable.
+
+        On a partial field, a start whose answer depends on a value it does not hold
+        completes the field first.
+        """
         rows, cols = fld.cost.shape
         r, c = spec.cell_of(sx, sy)
         r -= fld.r0
         c -= fld.c0
-        if 0 <= r < rows and 0 <= c < cols and np.isfinite(fld.cost[r, c]):
+        inside = 0 <= r < rows and 0 <= c < cols
+        if inside and np.isfinite(fld.cost[r, c]):
             return int(r * cols + c)
+        if inside and fld.unsure is not None and fld.unsure[r, c]:
+            self._complete(fld)
+            return self._start_cell(fld, spec, sx, sy)
         res = spec.resolution
         n = math.ceil(self.start_snap_m / res)
         ra, rb = max(r - n, 0), min(r + n + 1, rows)
         ca, cb = max(c - n, 0), min(c + n + 1, cols)
         if ra >= rb or ca >= cb:
             return None
+        if fld.unsure is not None and fld.unsure[ra:rb, ca:cb].any():
+            self._complete(fld)
+            return self._start_cell(fld, spec, sx, sy)
         sub = fld.cost[ra:rb, ca:cb]
         fin = np.isfinite(sub)
         if not fin.any():
@@ -620,10 +792,17 @@ class Planner:
 
     # -- path extraction -----------------------------------------------------------------
     def _descend(self, fld: _Field, start: int) -> list[int]:
-        """8-neighbour steepest descent on the cost field down to a seed cell."""
+        """8-neighbour steepest descent on the cost field down to a seed cell.
+
+        Reads the field through flat memoryviews (Python floats: the same IEEE arithmetic
+        as numpy's scalars, so the same steps as indexing the 2-D arrays, only cheaper).
+        """
         cost = fld.cost
         rows, cols = cost.shape
-        seeds = fld.seeds
+        flat = np.ascontiguousarray(cost).reshape(-1).data
+        seed = np.ascontiguousarray(fld.seeds).reshape(-1).data
+        nbrs = [(dr, dc, d, dr * cols, dr * cols + dc) for dr, dc, d in _NBRS]
+        inf = math.inf
         memo = fld.next_cell
         path = [start]
         cur = start
@@ -631,21 +810,22 @@ class Planner:
         while len(path) <= limit:
             nxt = memo.get(cur)
             if nxt is None:
-                r, c = divmod(cur, cols)
-                if seeds[r, c]:
+                if seed[cur]:
                     break
-                here = cost[r, c]
+                r, c = divmod(cur, cols)
+                here = flat[cur]
                 best_slope = 0.0
                 nxt = -1
-                for dr, dc, d in _NBRS:
+                for dr, dc, d, down, off in nbrs:
                     rn, cn = r + dr, c + dc
                     if 0 <= rn < rows and 0 <= cn < cols:
-                        if dr and dc and not (cost[rn, c] < math.inf and cost[r, cn] < math.inf):
-                            continue  # no corner cutting past masked cells
-                        slope = (here - cost[rn, cn]) / d
+                        # no corner cutting past masked cells
+                        if dr and dc and not (flat[cur + down] < inf and flat[cur + dc] < inf):
+                            continue
+                        slope = (here - flat[cur + off]) / d
                         if slope > best_slope:
                             best_slope = slope
-                            nxt = rn * cols + cn
+                            nxt = cur + off
                 memo[cur] = nxt
             if nxt < 0:
                 break
@@ -664,6 +844,9 @@ class Planner:
     ) -> Path:
         _rows, cols = fld.cost.shape
         cells = self._descend(fld, start_cell)
+        if self._reads_unsure(fld, cells):
+            self._complete(fld)  # the start cell was a frozen one: its index stays
+            cells = self._descend(fld, start_cell)
         flat = np.asarray(cells, dtype=np.int64)
         rr, cc = flat // cols, flat % cols
         xs, ys = spec.cell_to_world(rr + fld.r0, cc + fld.c0)
