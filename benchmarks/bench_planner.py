@@ -1,8 +1,10 @@
 """Benchmark ``Planner.plan``: cold (new goal → new fast-marching field) and warm (cached).
 
-Usage: ``python benchmarks/bench_planner.py [--repeats N] [--seed S]``.  Pinned to one core.
-The map is 20 × 15 m at 5 cm (400 × 300 cells): a 4 × 3 block of 5 × 5 m rooms with 0.1 m
-walls, 0.9 m doors between neighbours and random furniture boxes; ``navigable`` is the
+Usage: ``python benchmarks/bench_planner.py [--repeats N] [--seed S] [--corridor]``, and the
+interleaved A/B against an older checkout: ``git archive <commit> | tar -x -C /tmp/old`` then
+``python benchmarks/bench_planner.py --base /tmp/old [--repeats N] [--rounds R]``.  Pinned to
+one core.  The map is 20 × 15 m at 5 cm (400 × 300 cells): a 4 × 3 block of 5 × 5 m rooms with
+0.1 m walls, 0.9 m doors between neighbours and random furniture boxes; ``navigable`` is the
 explored free space with more than the agent radius of clearance.  Scenarios:
 
 * cold, fully explored: random start/goal pairs, a new goal every call (worst case window);
@@ -10,6 +12,11 @@ explored free space with more than the agent radius of clearance.  Scenarios:
 * cold, plan_to_any: 20 random goals at once (frontier selection);
 * warm: the agent walks along the first path, replanning to the same goal every step with
   an unchanged ``map_version`` (descent + shortcutting only).
+
+``--corridor`` adds the cold rows with ``mapping.planner.coarse_corridor`` on (approximate).
+``--base`` times, call by call in rotating order, the old checkout's planner, today's (exact:
+its plans are checked equal to the old ones) and today's with ``coarse_corridor``, on the same
+cold inputs (never cached), and prints the medians, their ratios and the load average.
 """
 
 from __future__ import annotations
@@ -17,8 +24,12 @@ from __future__ import annotations
 import argparse
 import logging
 import os
+import sys
 import time
+import types
 from collections.abc import Callable
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -128,10 +139,80 @@ def stats(ms: list[float]) -> str:
     return f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {a.max():.2f} | {len(a)}"
 
 
+def _outcome(fn: Callable[..., Any], *args: object, **kwargs: object) -> object:
+    """A plan's fields (or the error's text), to compare two planners' answers."""
+    try:
+        p = fn(*args, **kwargs)
+    except PlanningError as exc:
+        return str(exc)
+    return (p.waypoints, p.length_m, p.reached_goal_region, p.cost, p.goal_index)
+
+
+def _old_planner(base: Path) -> types.ModuleType:
+    """``sapnav_bt/mapping/planner.py`` of the checkout at ``base``, beside today's."""
+    path = base / "sapnav_bt" / "mapping" / "planner.py"
+    mod = types.ModuleType("sapnav_bt.mapping._ab_planner")
+    mod.__package__ = "sapnav_bt.mapping"
+    mod.__file__ = str(path)
+    sys.modules[mod.__name__] = mod
+    exec(compile(path.read_text(), str(path), "exec"), mod.__dict__)
+    return mod
+
+
+def ab(base: Path, n: int, rounds: int, seed: int) -> None:
+    """Interleaved A/B of cold plans: old checkout, today's exact planner, coarse_corridor."""
+    old = _old_planner(base)
+    spec, obstacle = house_grid(seed)
+    full = np.ones(spec.shape, dtype=bool)
+    nav_full = navigable_of(spec, obstacle, full)
+    half = np.zeros(spec.shape, dtype=bool)
+    half[:, : spec.cols // 2] = True
+    nav_half = navigable_of(spec, obstacle, half)
+    rng = np.random.default_rng(seed)
+    cfg = PlannerConfig()
+    corridor = PlannerConfig(coarse_corridor=True)
+    print(f"load average before: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    print("| scenario (cold) | old median / p90 | exact median / p90 | ×old/exact |", end="")
+    print(" coarse_corridor median / p90 | ×old/corridor | exact plans = old | n |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, nav, exp, many in (
+        ("fully explored", nav_full, full, False),
+        ("half explored", nav_half, half, False),
+        ("plan_to_any, 20 goals", nav_full, full, True),
+    ):
+        starts = random_cells(nav, spec, n, rng)
+        goals = [random_cells(nav_full, spec, 20 if many else 1, rng) for _ in range(n)]
+        planners = [old.Planner(cfg, RADIUS), Planner(cfg, RADIUS), Planner(corridor, RADIUS)]
+        times: list[list[float]] = [[], [], []]
+        same = 0
+        for r in range(rounds):
+            for k, (s, g) in enumerate(zip(starts, goals, strict=True)):
+                out: list[object] = [None, None, None]
+                for j in range(3):
+                    i = (j + k + r) % 3  # rotate the order
+                    p = planners[i]
+                    fn = p.plan_to_any if many else p.plan
+                    t0 = time.perf_counter()
+                    out[i] = _outcome(fn, spec, nav, exp, obstacle, s, g if many else g[0])
+                    times[i].append((time.perf_counter() - t0) * 1e3)
+                same += out[0] == out[1]
+        m = [float(np.median(t)) for t in times]
+        p90 = [float(np.percentile(t, 90)) for t in times]
+        print(
+            f"| {name} | {m[0]:.2f} / {p90[0]:.2f} | {m[1]:.2f} / {p90[1]:.2f} | "
+            f"×{m[0] / m[1]:.2f} | {m[2]:.2f} / {p90[2]:.2f} | ×{m[0] / m[2]:.2f} | "
+            f"{same}/{n * rounds} | {n * rounds} |"
+        )
+    print(f"load average after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeats", type=int, default=100)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--corridor", action="store_true", help="also time coarse_corridor")
+    ap.add_argument("--base", type=Path, default=None, help="A/B against this old checkout")
+    ap.add_argument("--rounds", type=int, default=3, help="--base: passes over the inputs")
     args = ap.parse_args()
     logging.basicConfig(level=logging.WARNING)
     pinned = "no"
@@ -139,6 +220,10 @@ def main() -> None:
         cpu = min(os.sched_getaffinity(0))
         os.sched_setaffinity(0, {cpu})
         pinned = f"cpu {cpu}"
+    if args.base is not None:
+        print(f"map 300x400 cells (20 x 15 m at 5 cm), pinned: {pinned}")
+        ab(args.base, args.repeats, args.rounds, args.seed)
+        return
     spec, obstacle = house_grid(args.seed)
     full = np.ones(spec.shape, dtype=bool)
     nav_full = navigable_of(spec, obstacle, full)
@@ -152,11 +237,15 @@ def main() -> None:
     print("| scenario | median (ms) | p90 (ms) | max (ms) | n ok |")
     print("|---|---|---|---|---|")
 
-    for name, nav, exp in (
-        ("cold, fully explored", nav_full, full),
-        ("cold, half explored", nav_half, half),
-    ):
-        planner = Planner(cfg, RADIUS)
+    cold = [
+        ("cold, fully explored", nav_full, full, cfg),
+        ("cold, half explored", nav_half, half, cfg),
+    ]
+    if args.corridor:
+        corridor = PlannerConfig(coarse_corridor=True)
+        cold += [(f"{name}, coarse_corridor", nv, ex, corridor) for name, nv, ex, _ in cold]
+    for name, nav, exp, config in cold:
+        planner = Planner(config, RADIUS)
         starts = random_cells(nav, spec, n, rng)
         goals = random_cells(nav_full, spec, n, rng)
         ms = []

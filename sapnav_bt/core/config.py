@@ -138,6 +138,40 @@ class PlannerConfig(_Section):
         ge=1,
         description="reuse a goal's cost field for n steps (always replan after a collision)",
     )
+    coarse_corridor: bool = Field(
+        False,
+        description=(
+            "approximate cold planning: coarse waves pick a corridor and the fine wave runs"
+            " only inside it (cold plans 3-5x faster on the benchmark house, path lengths"
+            " within 2 % of the exact planner's on the test maps; off by default: it changes"
+            " paths, and the published results were made without it)"
+        ),
+    )
+    corridor_factor: int = Field(
+        4, ge=2, le=16, description="coarse_corridor: coarse cell size in map cells"
+    )
+    corridor_width_m: float = Field(
+        0.6, gt=0.0, description="coarse_corridor: corridor half-width around the coarse path (m)"
+    )
+    corridor_routes: float = Field(
+        0.05,
+        ge=0.0,
+        description=(
+            "coarse_corridor: coarse routes within this fraction (+ two coarse cells) of the"
+            " best one join the corridor"
+        ),
+    )
+    corridor_max_routes: int = Field(
+        8, ge=0, description="coarse_corridor: at most this many extra routes"
+    )
+    corridor_slack: float = Field(
+        0.1,
+        ge=0.0,
+        description=(
+            "coarse_corridor: fall back to the exact field when the corridor's cost to the start"
+            " exceeds the coarse estimate by more than this fraction (+ two coarse cells)"
+        ),
+    )
     stuck_window: int = Field(12, ge=2, description="steps considered for stuck detection")
     stuck_min_progress: float = Field(
         0.2, ge=0.0, description="less net motion than this (m) over the window = stuck"

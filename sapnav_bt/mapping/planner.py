@@ -214,6 +214,8 @@ class Planner:
         self.cache_misses = 0
         self.fmm_runs = 0
         self.completions = 0  # partial fields that a query had to complete
+        self.corridor_fields = 0  # coarse_corridor: cold fields computed in a corridor
+        self.corridor_fallbacks = 0  # coarse_corridor: cold fields left to the exact wave
 
     # -- public API ----------------------------------------------------------------------
     def plan(
@@ -393,6 +395,27 @@ class Planner:
             c0, c1 = max(min(cs) - m, 0), min(max(cs) + m + 1, spec.cols)
             if r0 >= r1 or c0 >= c1:
                 raise PlanningError(f"{goal_desc} lies off the map (extent {spec.extent})")
+            if self.config.coarse_corridor and margin == base:
+                fld = self._corridor(
+                    spec,
+                    navigable,
+                    explored,
+                    obstacle,
+                    start,
+                    goal_pts,
+                    goal_mask,
+                    tolerance,
+                    (r0, r1, c0, c1),
+                )
+                if fld is not None:
+                    self.corridor_fields += 1
+                    log.debug(
+                        "corridor cost field %dx%d in %.1f ms",
+                        *fld.cost.shape,
+                        (time.perf_counter() - t0) * 1e3,
+                    )
+                    return fld
+                self.corridor_fallbacks += 1
             fld, why, cut_off = self._wave(
                 spec,
                 navigable,
@@ -552,6 +575,173 @@ class Planner:
             or (c1 < spec.cols and reached[:, -1].any())
         )
         return None, why, cut_off
+
+    def _corridor(
+        self,
+        spec: GridSpec,
+        navigable: BoolArray,
+        explored: BoolArray,
+        obstacle: BoolArray,
+        start: XY,
+        goal_pts: list[XY],
+        goal_mask: BoolArray | None,
+        tolerance: float,
+        bounds: tuple[int, int, int, int],
+    ) -> _Field | None:
+        """An approximate cost field in a corridor (``PlannerConfig.coarse_corridor``).
+
+        Two waves on a coarse grid (cells ``corridor_factor`` map cells wide; a coarse cell
+        is traversable when any of its cells is, at the lowest cost among them, so the
+        coarse grid keeps every passage and tends to underestimate), one from the goal and
+        one from the start, give the coarse path and the other near-optimal routes; the fine
+        wave then runs only in a corridor: within ``corridor_width_m`` of the coarse path
+        plus the parts of those routes that go round something else.  It touches a few
+        thousand cells instead of the window; its values are the exact field's where the
+        corridor holds the cells they depend on, and larger elsewhere.  Returns None (the
+        caller runs the exact wave) when the goal region and its snapping distance hold no
+        traversable cell, the coarse or the corridor wave misses the start, or the
+        corridor's cost to the start exceeds the coarse estimate by more than
+        ``corridor_slack`` (+ two coarse cells): a passage only the coarse grid has, or a
+        corridor that forced a detour.
+        """
+        cfg = self.config
+        res = spec.resolution
+        f = cfg.corridor_factor
+        r0, r1, c0, c1 = bounds
+        win = (slice(r0, r1), slice(c0, c1))
+        nav, exp, obs = navigable[win], explored[win], obstacle[win]
+        rows, cols = nav.shape
+        near = cv2.dilate(obs.view(np.uint8), self._kernel(res)) > 0
+        known = exp & nav & ~obs
+        unknown = ~exp & ~obs & ~near
+        trav = known | unknown
+        region, labels = self._goal_region(
+            spec, (r0, c0), (rows, cols), goal_pts, goal_mask, tolerance
+        )
+        seeds = region & trav
+        in_region = bool(seeds.any())
+        if not in_region:
+            seeds, labels = self._snap_goal(region, labels, trav, res)
+            if not seeds.any():
+                return None
+        # the coarse wave
+        nr, nc = -(-rows // f), -(-cols // f)
+
+        block = np.ones((f, f), np.uint8)
+
+        def pool(a: BoolArray) -> BoolArray:
+            # any() over each f x f block: a dilation anchored at the block's corner
+            grown = cv2.dilate(a.view(np.uint8), block, anchor=(0, 0))
+            pooled: BoolArray = grown[::f, ::f] > 0
+            return pooled
+
+        trav_c, known_c, seeds_c = pool(trav), pool(known), pool(seeds)
+        slow_c = np.where(known_c, 1.0, cfg.unknown_cost)
+        speed_c = np.where(trav_c, 1.0 / slow_c, 1.0)
+        cres = res * f
+        srow, scol = spec.cell_of(*start)
+        sr, sc = (srow - r0) // f, (scol - c0) // f
+        # The coarse wave is needed up to the start's cost plus the routes' slack: first try
+        # a band from the straight line's cost (unknown blocks at unknown_cost, blocked ones
+        # as known: a detour), as the exact wave's bound does; the whole window if short.
+        seed_r, seed_c = np.nonzero(seeds_c)
+        near_seed = int(np.argmin((seed_r - sr) ** 2 + (seed_c - sc) ** 2))
+        gr, gc = int(seed_r[near_seed]), int(seed_c[near_seed])
+        n_s = max(abs(gr - sr), abs(gc - sc)) + 1
+        lr = np.linspace(sr, gr, n_s).round().astype(np.int64)
+        lc = np.linspace(sc, gc, n_s).round().astype(np.int64)
+        line = float(np.where(trav_c[lr, lc] & ~known_c[lr, lc], cfg.unknown_cost, 1.0).mean())
+        reach = self.bound_factor * line * math.hypot(gr - sr, gc - sc) * cres
+        band = (1.0 + cfg.corridor_routes) * (reach + self.bound_margin_m) + 2.0 * cres
+        for wave_band in (band, 0.0):
+            coarse = self._fmm(np.where(seeds_c, -1.0, 1.0), speed_c, ~trav_c, cres, wave_band)
+            coarse[seeds_c] = 0.0
+            estimate = float(coarse[sr, sc])
+            slack = (1.0 + cfg.corridor_routes) * estimate + 2.0 * cres
+            if slack <= wave_band:
+                break
+        if not math.isfinite(estimate):
+            # a start in an obstacle's margin: the nearest reached coarse cell within the
+            # start snapping distance, as the fine start snaps
+            n = math.ceil(self.start_snap_m / cres)
+            ra, ca = max(sr - n, 0), max(sc - n, 0)
+            around = np.isfinite(coarse[ra : sr + n + 1, ca : sc + n + 1])
+            if not around.any():
+                return None
+            rr, cc = np.nonzero(around)
+            k = int(np.argmin((rr + ra - sr) ** 2 + (cc + ca - sc) ** 2))
+            sr, sc = int(rr[k]) + ra, int(cc[k]) + ca
+            estimate = float(coarse[sr, sc])
+            slack = (1.0 + cfg.corridor_routes) * estimate + 2.0 * cres
+        guide = _Field(0, 0, coarse, slow_c, seeds_c, labels[:0, :0], True, 0.0)
+        path = self._descend(guide, sr * nc + sc)
+        # Near-optimal coarse routes: cells whose detour (goal field + start field) is
+        # within ``corridor_routes`` of the best.  A part of them outside the main path's
+        # corridor that closes a loop around something (another door, the other side of a
+        # table) holds routes of their own, which the coarse wave may have misjudged by a few
+        # per cent: the whole part (grown by a coarse cell) joins the corridor.  Parts that
+        # close no loop (the flanks of the main route in open space) add nothing the fine
+        # wave needs.
+        at_start = np.zeros_like(seeds_c)
+        at_start[sr, sc] = True
+        # (only where the goal field leaves room for it: elsewhere no detour is within slack)
+        back = self._fmm(
+            np.where(at_start, -1.0, 1.0), speed_c, ~trav_c | (coarse > slack), cres, slack
+        )
+        back[sr, sc] = 0.0
+        mark = np.zeros((nr, nc), dtype=np.uint8)
+        mark.ravel()[np.asarray(path, dtype=np.int64)] = 1
+        k = math.ceil(cfg.corridor_width_m / cres)
+        main: BoolArray = cv2.dilate(mark, np.ones((2 * k + 1, 2 * k + 1), np.uint8)) > 0
+        others = (coarse + back <= slack) & ~main
+        n, comp = cv2.connectedComponents(others.view(np.uint8), connectivity=8)
+        if n > 1:
+            # holes of the corridor's traversable part (it may cover small obstacles)
+            open_main = main & trav_c
+            holes = self._holes(open_main)
+            sizes = np.bincount(comp.ravel(), minlength=n)
+            extra = np.zeros_like(main)
+            routes = 0
+            for lab in np.argsort(-sizes[1:])[: 2 * cfg.corridor_max_routes] + 1:
+                part = comp == lab
+                if routes < cfg.corridor_max_routes and self._holes(open_main | part) > holes:
+                    extra |= part
+                    routes += 1
+            if routes:
+                main |= cv2.dilate(extra.view(np.uint8), np.ones((3, 3), np.uint8)) > 0
+        mr = np.flatnonzero(main.any(axis=1))
+        mc = np.flatnonzero(main.any(axis=0))
+        ra, rb, ca, cb = int(mr[0]), int(mr[-1]) + 1, int(mc[0]), int(mc[-1]) + 1
+        a, b, c, d = ra * f, min(rb * f, rows), ca * f, min(cb * f, cols)
+        inside = np.repeat(np.repeat(main[ra:rb, ca:cb], f, 0), f, 1)
+        t = trav[a:b, c:d] & inside[: b - a, : d - c]
+        s_f = seeds[a:b, c:d] & t
+        if not s_f.any():
+            return None
+        slowness = np.full(t.shape, np.inf)
+        slowness[known[a:b, c:d]] = 1.0
+        slowness[unknown[a:b, c:d]] = cfg.unknown_cost
+        cost = self._fmm(np.where(s_f, -1.0, 1.0), np.where(t, 1.0 / slowness, 1.0), ~t, res, 0.0)
+        cost[s_f] = 0.0
+        fld = _Field(r0 + a, c0 + c, cost, slowness, s_f, labels[a:b, c:d], in_region, 0.0, res=res)
+        cell = self._start_cell(fld, spec, *start)
+        if cell is None:
+            return None
+        if float(cost.flat[cell]) > (1.0 + cfg.corridor_slack) * estimate + 2.0 * res * f:
+            log.debug(
+                "corridor cost %.2f vs coarse %.2f: exact wave instead", cost.flat[cell], estimate
+            )
+            return None
+        return fld
+
+    @staticmethod
+    def _holes(region: BoolArray) -> int:
+        """How many bounded holes ``region`` has (4-connected parts of its complement)."""
+        outside = np.zeros((region.shape[0] + 2, region.shape[1] + 2), np.uint8)
+        outside[1:-1, 1:-1] = ~region
+        outside[0, :] = outside[-1, :] = outside[:, 0] = outside[:, -1] = 1
+        n, _ = cv2.connectedComponents(outside, connectivity=4)
+        return int(n) - 2  # minus the region itself (label 0) and the outside
 
     def _partial(
         self,
