@@ -368,13 +368,58 @@ def test_plans_match_the_reference_planner(name: str, monkeypatch: pytest.Monkey
     assert planner.cache_misses > 0 and planner.fmm_runs >= planner.cache_misses
 
 
-def test_some_warm_queries_complete_partial_fields() -> None:
-    completions = 0
-    for _, layers, cells in MAPS:
-        planner = Planner(PlannerConfig(), RADIUS)
-        _session(planner, layers, cells, np.random.default_rng(7))
-        completions += planner.completions
-    assert completions > 0
+def _probe(fld: _Field, spec: GridSpec, lo: float, hi: float) -> XY:
+    """A traversable cell of ``fld`` whose cost lies in ``(lo, hi)``, as a world point."""
+    assert fld.traversable is not None
+    cells = np.argwhere((fld.cost > lo) & (fld.cost < hi) & fld.traversable)
+    r, c = cells[len(cells) // 2]
+    x, y = spec.cell_to_world(r + fld.r0, c + fld.c0)
+    return float(x), float(y)
+
+
+def test_warm_queries_that_need_the_full_field_complete_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Under one map version: a start just inside the bound (its descent reads unsure
+    neighbours) completes the partial field; so does, on a fresh partial field, a start
+    beyond the bound but inside the band.  Both give the reference planner's plans."""
+    _, (spec, nav, exp, obs), cells = MAPS[0]
+
+    def blocked(a: XY, b: XY) -> int:  # straight-line samples off the navigable cells
+        t = np.linspace(0.0, 1.0, 60)[:, None]
+        q = np.asarray(a) + t * (np.asarray(b) - np.asarray(a))
+        rows, cols = spec.world_to_cell(q[:, 0], q[:, 1])
+        return int((~nav[rows, cols]).sum())
+
+    # a start 1.5-3 m from the goal behind a wall: the band (blocked line samples at
+    # unknown_cost) is much wider than the bound (blocked samples as known space)
+    goal, near = next(
+        (g, q)
+        for g in cells[:50]
+        for q in cells
+        if 1.5 < math.hypot(q[0] - g[0], q[1] - g[1]) < 3.0 and blocked(g, q) >= 15
+    )
+    planner = Planner(PlannerConfig(), RADIUS)
+    out = [_outcome(planner.plan, spec, nav, exp, obs, near, goal, map_version=1)]
+    fld = next(iter(planner._cache.values()))
+    assert fld.unsure is not None and fld.bound < fld.narrow - 2.0
+    bound, band = fld.bound, fld.narrow
+    edge = _probe(fld, spec, bound - 0.04, bound)
+    out.append(_outcome(planner.plan, spec, nav, exp, obs, edge, goal, map_version=1))
+    assert planner.completions == 1 and fld.unsure is None  # by the descent
+    beyond = _probe(fld, spec, bound + 0.5, band - 0.5)
+    out.append(_outcome(planner.plan, spec, nav, exp, obs, near, goal, map_version=2))
+    out.append(_outcome(planner.plan, spec, nav, exp, obs, beyond, goal, map_version=2))
+    assert planner.completions == 2 and planner.cache_misses == 2  # by the start
+    with monkeypatch.context() as m:
+        _reference(m)
+        ref = Planner(PlannerConfig(), RADIUS)
+        before = [
+            _outcome(ref.plan, spec, nav, exp, obs, start, goal, map_version=version)
+            for start, version in ((near, 1), (edge, 1), (near, 2), (beyond, 2))
+        ]
+    assert out == before
+    assert all(isinstance(o, tuple) for o in out)
 
 
 def test_partial_fields_hold_the_full_fields_values() -> None:
