@@ -175,6 +175,7 @@ def ab(base: Path, n: int, rounds: int, seed: int) -> None:
     print("| scenario (cold) | old median / p90 | exact median / p90 | ×old/exact |", end="")
     print(" coarse_corridor median / p90 | ×old/corridor | exact plans = old | n |")
     print("|---|---|---|---|---|---|---|---|")
+    best: list[tuple[str, list[float]]] = []
     for name, nav, exp, many in (
         ("fully explored", nav_full, full, False),
         ("half explored", nav_half, half, False),
@@ -198,11 +199,18 @@ def ab(base: Path, n: int, rounds: int, seed: int) -> None:
                 same += out[0] == out[1]
         m = [float(np.median(t)) for t in times]
         p90 = [float(np.percentile(t, 90)) for t in times]
+        # the fastest of the rounds per input, then the median: less hit by other work
+        b = [float(np.median(np.asarray(t).reshape(rounds, n).min(axis=0))) for t in times]
         print(
             f"| {name} | {m[0]:.2f} / {p90[0]:.2f} | {m[1]:.2f} / {p90[1]:.2f} | "
             f"×{m[0] / m[1]:.2f} | {m[2]:.2f} / {p90[2]:.2f} | ×{m[0] / m[2]:.2f} | "
             f"{same}/{n * rounds} | {n * rounds} |"
         )
+        best.append((name, b))
+    print("\nmedian over inputs of the fastest round (ms): old | exact | coarse_corridor")
+    for name, b in best:
+        ratios = f"(×{b[0] / b[1]:.2f}) | {b[2]:.2f} (×{b[0] / b[2]:.2f})"
+        print(f"  {name}: {b[0]:.2f} | {b[1]:.2f} {ratios}")
     print(f"load average after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
 
 

@@ -653,8 +653,18 @@ class Planner:
         line = float(np.where(trav_c[lr, lc] & ~known_c[lr, lc], cfg.unknown_cost, 1.0).mean())
         reach = self.bound_factor * line * math.hypot(gr - sr, gc - sc) * cres
         band = (1.0 + cfg.corridor_routes) * (reach + self.bound_margin_m) + 2.0 * cres
+        # A route no longer than the band keeps every point y within it of both ends:
+        # |y - goal| + |y - start| <= band (speeds are at most 1), so the banded wave runs
+        # only inside that ellipse; a start it misses, or reaches too dearly, reruns unbanded.
+        to_goal = cv2.distanceTransform(
+            (~seeds_c).view(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE
+        )
+        yy, xx = np.ogrid[0:nr, 0:nc]
+        ends = (to_goal + np.hypot(yy - sr, xx - sc)) * cres
+        outside = ends > band + 2.0 * cres
         for wave_band in (band, 0.0):
-            coarse = self._fmm(np.where(seeds_c, -1.0, 1.0), speed_c, ~trav_c, cres, wave_band)
+            blocked = ~trav_c | outside if wave_band else ~trav_c
+            coarse = self._fmm(np.where(seeds_c, -1.0, 1.0), speed_c, blocked, cres, wave_band)
             coarse[seeds_c] = 0.0
             estimate = float(coarse[sr, sc])
             slack = (1.0 + cfg.corridor_routes) * estimate + 2.0 * cres
@@ -692,7 +702,8 @@ class Planner:
         mark = np.zeros((nr, nc), dtype=np.uint8)
         mark.ravel()[np.asarray(path, dtype=np.int64)] = 1
         k = math.ceil(cfg.corridor_width_m / cres)
-        main: BoolArray = cv2.dilate(mark, np.ones((2 * k + 1, 2 * k + 1), np.uint8)) > 0
+        disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
+        main: BoolArray = cv2.dilate(mark, disc) > 0
         others = (coarse + back <= slack) & ~main
         n, comp = cv2.connectedComponents(others.view(np.uint8), connectivity=8)
         if n > 1:
@@ -721,13 +732,17 @@ class Planner:
         slowness = np.full(t.shape, np.inf)
         slowness[known[a:b, c:d]] = 1.0
         slowness[unknown[a:b, c:d]] = cfg.unknown_cost
-        cost = self._fmm(np.where(s_f, -1.0, 1.0), np.where(t, 1.0 / slowness, 1.0), ~t, res, 0.0)
+        # the fine wave up to what the check below accepts, plus a metre for the next steps'
+        # starts (the field is reused while the agent walks; a start beyond it replans)
+        accept = (1.0 + cfg.corridor_slack) * estimate + 2.0 * cres
+        band = accept + self.bound_margin_m
+        cost = self._fmm(np.where(s_f, -1.0, 1.0), np.where(t, 1.0 / slowness, 1.0), ~t, res, band)
         cost[s_f] = 0.0
         fld = _Field(r0 + a, c0 + c, cost, slowness, s_f, labels[a:b, c:d], in_region, 0.0, res=res)
         cell = self._start_cell(fld, spec, *start)
         if cell is None:
             return None
-        if float(cost.flat[cell]) > (1.0 + cfg.corridor_slack) * estimate + 2.0 * res * f:
+        if float(cost.flat[cell]) > accept:
             log.debug(
                 "corridor cost %.2f vs coarse %.2f: exact wave instead", cost.flat[cell], estimate
             )
@@ -894,23 +909,30 @@ class Planner:
             return region, labels
         res = spec.resolution
         reach = math.ceil(max(tolerance, 0.0) / res) + 1
-        best = np.full(shape, np.inf)
+        boxes: list[tuple[int, float, float, int, int, int, int, int, int]] = []
         for i, (gx, gy) in enumerate(goal_pts):
             gr, gc = spec.cell_of(gx, gy)
             gr -= r0
             gc -= c0
             ra, rb = max(gr - reach, 0), min(gr + reach + 1, rows)
             ca, cb = max(gc - reach, 0), min(gc + reach + 1, cols)
-            if ra >= rb or ca >= cb:
-                continue
+            if ra < rb and ca < cb:
+                boxes.append((i, gx, gy, gr, gc, ra, rb, ca, cb))
+        if not boxes:
+            return region, labels
+        # the nearest goal so far per cell, kept only over the goals' boxes
+        br, bc = min(bx[5] for bx in boxes), min(bx[7] for bx in boxes)
+        best = np.full((max(bx[6] for bx in boxes) - br, max(bx[8] for bx in boxes) - bc), np.inf)
+        for i, gx, gy, gr, gc, ra, rb, ca, cb in boxes:
             rr, cc = np.mgrid[ra:rb, ca:cb]
             wx, wy = spec.cell_to_world(rr + r0, cc + c0)
             d = np.hypot(wx - gx, wy - gy)
             inside = d <= tolerance
             own = (rr == gr) & (cc == gc)
             d = np.where(own, 0.0, d)
-            sel = (inside | own) & (d < best[ra:rb, ca:cb])
-            best[ra:rb, ca:cb][sel] = d[sel]
+            near = best[ra - br : rb - br, ca - bc : cb - bc]
+            sel = (inside | own) & (d < near)
+            near[sel] = d[sel]
             labels[ra:rb, ca:cb][sel] = i + 1
             region[ra:rb, ca:cb] |= sel
         return region, labels
