@@ -3,13 +3,14 @@
 ``Planner`` now runs the fast-marching wave first only up to a travel cost bound on a crop of
 the window and completes it when a query needs more (``_partial``, ``_complete``,
 ``_reads_unsure``).  Benchmark records are compared record for record, so this must not change
-a single path.  The planner's ``_wave``, ``_start_cell``, ``_extract`` and ``_descend`` (since
-rewritten over flat memoryviews) as they were before the change are kept here verbatim as the
-reference; plans on the benchmark's house maps and
-on generated houses (fully explored and seen only near the start, so that goals lie in
-unknown space), cold, to several goals at once, and warm (the agent walking along the path and
-away from it under one map version, which makes queries complete partial fields) are
-compared with today's planner, and the partial fields' values with the full fields'.
+a single path.  The planner's ``_wave``, ``_start_cell``, ``_extract``, ``_descend`` (since
+rewritten over flat memoryviews) and ``_goal_region`` (whose nearest-goal table now covers only
+the goals' boxes) as they were before are kept here verbatim as the reference; plans on the
+benchmark's house maps and on generated houses (fully explored and seen only near the start,
+so that goals lie in unknown space), cold, to several goals at once, and warm (the agent
+walking along the path and away from it under one map version, which makes queries complete
+partial fields) are compared with today's planner, and the partial fields' values with the
+full fields'.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from typing import Any
 
 import cv2
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 from sapnav_bt.core.config import PlannerConfig
@@ -271,6 +273,47 @@ def reference_descend(self, fld: _Field, start: int) -> list[int]:
 
 
 
+def reference_goal_region(
+    self,
+    spec: GridSpec,
+    origin: tuple[int, int],
+    shape: tuple[int, int],
+    goal_pts: list[XY],
+    goal_mask: BoolArray | None,
+    tolerance: float,
+) -> tuple[BoolArray, npt.NDArray[np.int32]]:
+    r0, c0 = origin
+    rows, cols = shape
+    region = np.zeros(shape, dtype=bool)
+    labels = np.zeros(shape, dtype=np.int32)
+    if goal_mask is not None:
+        region[:] = goal_mask[r0 : r0 + rows, c0 : c0 + cols]
+        labels[region] = 1
+        return region, labels
+    res = spec.resolution
+    reach = math.ceil(max(tolerance, 0.0) / res) + 1
+    best = np.full(shape, np.inf)
+    for i, (gx, gy) in enumerate(goal_pts):
+        gr, gc = spec.cell_of(gx, gy)
+        gr -= r0
+        gc -= c0
+        ra, rb = max(gr - reach, 0), min(gr + reach + 1, rows)
+        ca, cb = max(gc - reach, 0), min(gc + reach + 1, cols)
+        if ra >= rb or ca >= cb:
+            continue
+        rr, cc = np.mgrid[ra:rb, ca:cb]
+        wx, wy = spec.cell_to_world(rr + r0, cc + c0)
+        d = np.hypot(wx - gx, wy - gy)
+        inside = d <= tolerance
+        own = (rr == gr) & (cc == gc)
+        d = np.where(own, 0.0, d)
+        sel = (inside | own) & (d < best[ra:rb, ca:cb])
+        best[ra:rb, ca:cb][sel] = d[sel]
+        labels[ra:rb, ca:cb][sel] = i + 1
+        region[ra:rb, ca:cb] |= sel
+    return region, labels
+
+
 # fmt: on
 
 
@@ -279,6 +322,7 @@ def _reference(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(Planner, "_start_cell", reference_start_cell)
     monkeypatch.setattr(Planner, "_extract", reference_extract)
     monkeypatch.setattr(Planner, "_descend", reference_descend)
+    monkeypatch.setattr(Planner, "_goal_region", reference_goal_region)
 
 
 Layers = tuple[GridSpec, BoolArray, BoolArray, BoolArray]
