@@ -1141,19 +1141,23 @@ class Planner:
         ra, rb, ca, cb = int(rows[0]), int(rows[-1]), int(cols[0]), int(cols[-1])
         if min(ra, rb) < 0 or min(ca, cb) < 0 or max(ra, rb) >= h or max(ca, cb) >= w:
             return False
-        slow = fld.slowness[rows, cols]
-        mean = float(slow.mean())
-        # a finite mean implies finite samples; only a non-finite one needs the full test
-        if not math.isfinite(mean) and not np.isfinite(slow).all():
+        # flat indices into the (contiguous) slowness: the same cells as 2-D indexing
+        flat = fld.slowness.reshape(-1)
+        at = rows * w + cols
+        # np.mean's own arithmetic (pairwise add.reduce, then one division), without its
+        # Python-level wrapper; slowness is >= 1 or inf, never NaN, so a finite mean means
+        # every sample is finite
+        mean = float(np.add.reduce(flat.take(at))) / k
+        if not math.isfinite(mean):
             return False
         # samples are < 1 cell apart, so a diagonal jump between consecutive sample cells
-        # crosses one of the two cells beside the corner: require both (conservative cover)
-        diag = (rows[1:] != rows[:-1]) & (cols[1:] != cols[:-1])
-        if diag.any():
-            side_a = fld.slowness[rows[1:][diag], cols[:-1][diag]]
-            side_b = fld.slowness[rows[:-1][diag], cols[1:][diag]]
-            if not (np.isfinite(side_a).all() and np.isfinite(side_b).all()):
-                return False
+        # crosses one of the two cells beside the corner: require both (conservative cover).
+        # Beside a straight step those cells are the samples' own (finite, see above), so
+        # every step can be checked alike: (row k+1, col k) and (row k, col k+1)
+        dc = np.diff(cols)
+        beside = np.add.reduce(flat.take(at[1:] - dc)) + np.add.reduce(flat.take(at[:-1] + dc))
+        if not math.isfinite(float(beside)):
+            return False
         seg_cost = length * mean
         return bool(seg_cost <= float(cum[j] - cum[i]) * (1.0 + 1e-3) + 1e-9)
 
