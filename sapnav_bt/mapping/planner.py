@@ -133,6 +133,16 @@ class _Field:
     in_goal_region: bool  # False when the seeds were snapped next to an untraversable goal
     narrow: float  # travel-time band the wave was limited to (0 = whole window)
     next_cell: dict[int, int] = field(default_factory=dict)  # memoised descent steps
+    res: float = 0.0  # cell size (m), to complete a partial field
+    traversable: BoolArray | None = None  # where the wave may go (to complete a partial field)
+    # A *partial* field holds only the first part of the wave (travel cost <= ``bound`` on a
+    # crop of the window), a prefix of the full wave's computation: its finite values are
+    # the full field's, bit for bit.  ``unsure`` marks the traversable cells it leaves at inf
+    # (beyond the bound, or unreachable: the full wave would tell); a query that reads one
+    # completes the field first (``Planner._complete``).  None once complete.
+    unsure: BoolArray | None = None
+    bound: float = 0.0  # the partial wave's band (0 when complete)
+    unsure_near: BoolArray | None = None  # ``unsure`` grown by one cell, made on first use
 
 
 class Planner:
@@ -152,6 +162,15 @@ class Planner:
     * ``narrow_factor``: the first wave is limited to ``narrow_factor`` times the straight
       line's cost (unknown or blocked samples weighted by ``unknown_cost``) + 1 m of travel
       cost, then redone on the whole window if the start was not reached (1.5).
+    * ``bound_factor``, ``bound_margin_m``: a speed-up that changes no result.  The wave is
+      first run only up to ``bound_factor`` x the straight line's cost (blocked samples
+      counted as known space) + ``bound_margin_m`` of travel cost (when that is below the
+      band above), on the
+      part of the window that cost can reach.  That is the first part of the same
+      computation, so every value it yields is the full wave's, bit for bit; a query that
+      needs a value beyond it (a start or a descent step past the bound, a start the first
+      part does not reach) runs the full wave first (1.4, 1.0 m; ``bound_factor=0`` turns
+      it off).
     """
 
     def __init__(
@@ -165,6 +184,8 @@ class Planner:
         cache_size: int = 4,
         fmm_order: int = 1,
         narrow_factor: float = 1.5,
+        bound_factor: float = 1.4,
+        bound_margin_m: float = 1.0,
     ) -> None:
         if not agent_radius >= 0.0:
             raise InputError(f"must be >= 0, got {agent_radius}", field="agent_radius")
@@ -172,6 +193,11 @@ class Planner:
             raise InputError(f"must be 1 or 2, got {fmm_order}", field="fmm_order")
         if cache_size < 0:
             raise InputError(f"must be >= 0, got {cache_size}", field="cache_size")
+        if not (bound_factor >= 0.0 and bound_margin_m >= 0.0):
+            raise InputError(
+                f"must be >= 0, got {bound_factor}, {bound_margin_m}",
+                field="bound_factor, bound_margin_m",
+            )
         self.config = config
         self.agent_radius = float(agent_radius)
         self.window_margin_m = float(window_margin_m)
@@ -180,11 +206,16 @@ class Planner:
         self.cache_size = int(cache_size)
         self.fmm_order = int(fmm_order)
         self.narrow_factor = float(narrow_factor)
+        self.bound_factor = float(bound_factor)
+        self.bound_margin_m = float(bound_margin_m)
         self._cache: OrderedDict[tuple[object, ...], _Field] = OrderedDict()
         self._kernels: dict[float, npt.NDArray[np.uint8]] = {}
         self.cache_hits = 0
         self.cache_misses = 0
         self.fmm_runs = 0
+        self.completions = 0  # partial fields that a query had to complete
+        self.corridor_fields = 0  # coarse_corridor: cold fields computed in a corridor
+        self.corridor_fallbacks = 0  # coarse_corridor: cold fields left to the exact wave
 
     # -- public API ----------------------------------------------------------------------
     def plan(
@@ -364,6 +395,27 @@ class Planner:
             c0, c1 = max(min(cs) - m, 0), min(max(cs) + m + 1, spec.cols)
             if r0 >= r1 or c0 >= c1:
                 raise PlanningError(f"{goal_desc} lies off the map (extent {spec.extent})")
+            if self.config.coarse_corridor and margin == base:
+                fld = self._corridor(
+                    spec,
+                    navigable,
+                    explored,
+                    obstacle,
+                    start,
+                    goal_pts,
+                    goal_mask,
+                    tolerance,
+                    (r0, r1, c0, c1),
+                )
+                if fld is not None:
+                    self.corridor_fields += 1
+                    log.debug(
+                        "corridor cost field %dx%d in %.1f ms",
+                        *fld.cost.shape,
+                        (time.perf_counter() - t0) * 1e3,
+                    )
+                    return fld
+                self.corridor_fallbacks += 1
             fld, why, cut_off = self._wave(
                 spec,
                 navigable,
@@ -457,18 +509,46 @@ class Planner:
         lc = np.linspace(scol - c0, seed_c[k], n_s).round().astype(np.int64)
         inside = (lr >= 0) & (lr < nav.shape[0]) & (lc >= 0) & (lc < nav.shape[1])
         line = slowness[lr[inside], lc[inside]] if inside.any() else np.ones(1)
-        line_slow = float(np.where(np.isfinite(line), line, self.config.unknown_cost).mean())
+        finite = np.isfinite(line)
+        line_slow = float(np.where(finite, line, self.config.unknown_cost).mean())
         narrow = self.narrow_factor * line_slow * d_min + 1.0
-        phi = np.where(seeds, -1.0, 1.0)
-        speed = np.where(traversable, 1.0 / slowness, 1.0)
         fld: _Field | None = None
         for band in (narrow, 0.0):
-            cost = self._fmm(phi, speed, ~traversable, res, band)
-            cost[seeds] = 0.0
-            fld = _Field(r0, c0, cost, slowness, seeds, labels, in_region, band)
+            fld = None
+            if band == narrow:
+                # the straight line's cost with blocked samples as known space: walls on
+                # the way mean a detour, not unknown space
+                line_free = float(np.where(finite, line, 1.0).mean())
+                bound = self.bound_factor * line_free * d_min + self.bound_margin_m
+                if self.bound_factor > 0.0 and bound < narrow:
+                    fld = self._partial(
+                        (r0, c0), slowness, traversable, seeds, labels, in_region, res, band, bound
+                    )
+            if fld is None:
+                cost = self._fmm(
+                    np.where(seeds, -1.0, 1.0),
+                    np.where(traversable, 1.0 / slowness, 1.0),
+                    ~traversable,
+                    res,
+                    band,
+                )
+                cost[seeds] = 0.0
+                fld = _Field(
+                    r0,
+                    c0,
+                    cost,
+                    slowness,
+                    seeds,
+                    labels,
+                    in_region,
+                    band,
+                    res=res,
+                    traversable=traversable,
+                )
             if self._start_cell(fld, spec, sx, sy) is not None:
                 break
-            if not np.isinf(cost[traversable]).any():
+            self._complete(fld)  # what follows reads the whole band
+            if not np.isinf(fld.cost[traversable]).any():
                 break  # the band already covered everything reachable
         assert fld is not None
         if self._start_cell(fld, spec, sx, sy) is not None:
@@ -495,6 +575,292 @@ class Planner:
             or (c1 < spec.cols and reached[:, -1].any())
         )
         return None, why, cut_off
+
+    def _corridor(
+        self,
+        spec: GridSpec,
+        navigable: BoolArray,
+        explored: BoolArray,
+        obstacle: BoolArray,
+        start: XY,
+        goal_pts: list[XY],
+        goal_mask: BoolArray | None,
+        tolerance: float,
+        bounds: tuple[int, int, int, int],
+    ) -> _Field | None:
+        """An approximate cost field in a corridor (``PlannerConfig.coarse_corridor``).
+
+        Two waves on a coarse grid (cells ``corridor_factor`` map cells wide; a coarse cell
+        is traversable when any of its cells is, at the lowest cost among them, so the
+        coarse grid keeps every passage and tends to underestimate), one from the goal and
+        one from the start, give the coarse path and the other near-optimal routes; the fine
+        wave then runs only in a corridor: within ``corridor_width_m`` of the coarse path
+        plus the parts of those routes that go round something else.  It touches a few
+        thousand cells instead of the window; its values are the exact field's where the
+        corridor holds the cells they depend on, and larger elsewhere.  Returns None (the
+        caller runs the exact wave) when the goal region and its snapping distance hold no
+        traversable cell, the coarse or the corridor wave misses the start, or the
+        corridor's cost to the start exceeds the coarse estimate by more than
+        ``corridor_slack`` (+ two coarse cells): a passage only the coarse grid has, or a
+        corridor that forced a detour.
+        """
+        cfg = self.config
+        res = spec.resolution
+        f = cfg.corridor_factor
+        r0, r1, c0, c1 = bounds
+        win = (slice(r0, r1), slice(c0, c1))
+        nav, exp, obs = navigable[win], explored[win], obstacle[win]
+        rows, cols = nav.shape
+        near = cv2.dilate(obs.view(np.uint8), self._kernel(res)) > 0
+        known = exp & nav & ~obs
+        unknown = ~exp & ~obs & ~near
+        trav = known | unknown
+        region, labels = self._goal_region(
+            spec, (r0, c0), (rows, cols), goal_pts, goal_mask, tolerance
+        )
+        seeds = region & trav
+        in_region = bool(seeds.any())
+        if not in_region:
+            seeds, labels = self._snap_goal(region, labels, trav, res)
+            if not seeds.any():
+                return None
+        # the coarse wave
+        nr, nc = -(-rows // f), -(-cols // f)
+
+        block = np.ones((f, f), np.uint8)
+
+        def pool(a: BoolArray) -> BoolArray:
+            # any() over each f x f block: a dilation anchored at the block's corner
+            grown = cv2.dilate(a.view(np.uint8), block, anchor=(0, 0))
+            pooled: BoolArray = grown[::f, ::f] > 0
+            return pooled
+
+        trav_c, known_c, seeds_c = pool(trav), pool(known), pool(seeds)
+        slow_c = np.where(known_c, 1.0, cfg.unknown_cost)
+        speed_c = np.where(trav_c, 1.0 / slow_c, 1.0)
+        cres = res * f
+        srow, scol = spec.cell_of(*start)
+        sr, sc = (srow - r0) // f, (scol - c0) // f
+        # The coarse wave is needed up to the start's cost plus the routes' slack: first try
+        # a band from the straight line's cost (unknown blocks at unknown_cost, blocked ones
+        # as known: a detour), as the exact wave's bound does; the whole window if short.
+        seed_r, seed_c = np.nonzero(seeds_c)
+        near_seed = int(np.argmin((seed_r - sr) ** 2 + (seed_c - sc) ** 2))
+        gr, gc = int(seed_r[near_seed]), int(seed_c[near_seed])
+        n_s = max(abs(gr - sr), abs(gc - sc)) + 1
+        lr = np.linspace(sr, gr, n_s).round().astype(np.int64)
+        lc = np.linspace(sc, gc, n_s).round().astype(np.int64)
+        line = float(np.where(trav_c[lr, lc] & ~known_c[lr, lc], cfg.unknown_cost, 1.0).mean())
+        reach = self.bound_factor * line * math.hypot(gr - sr, gc - sc) * cres
+        band = (1.0 + cfg.corridor_routes) * (reach + self.bound_margin_m) + 2.0 * cres
+        # A route no longer than the band keeps every point y within it of both ends:
+        # |y - goal| + |y - start| <= band (speeds are at most 1), so the banded wave runs
+        # only inside that ellipse; a start it misses, or reaches too dearly, reruns unbanded.
+        to_goal = cv2.distanceTransform(
+            (~seeds_c).view(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE
+        )
+        yy, xx = np.ogrid[0:nr, 0:nc]
+        ends = (to_goal + np.hypot(yy - sr, xx - sc)) * cres
+        outside = ends > band + 2.0 * cres
+        for wave_band in (band, 0.0):
+            blocked = ~trav_c | outside if wave_band else ~trav_c
+            coarse = self._fmm(np.where(seeds_c, -1.0, 1.0), speed_c, blocked, cres, wave_band)
+            coarse[seeds_c] = 0.0
+            estimate = float(coarse[sr, sc])
+            slack = (1.0 + cfg.corridor_routes) * estimate + 2.0 * cres
+            if slack <= wave_band:
+                break
+        if not math.isfinite(estimate):
+            # a start in an obstacle's margin: the nearest reached coarse cell within the
+            # start snapping distance, as the fine start snaps
+            n = math.ceil(self.start_snap_m / cres)
+            ra, ca = max(sr - n, 0), max(sc - n, 0)
+            around = np.isfinite(coarse[ra : sr + n + 1, ca : sc + n + 1])
+            if not around.any():
+                return None
+            rr, cc = np.nonzero(around)
+            k = int(np.argmin((rr + ra - sr) ** 2 + (cc + ca - sc) ** 2))
+            sr, sc = int(rr[k]) + ra, int(cc[k]) + ca
+            estimate = float(coarse[sr, sc])
+            slack = (1.0 + cfg.corridor_routes) * estimate + 2.0 * cres
+        guide = _Field(0, 0, coarse, slow_c, seeds_c, labels[:0, :0], True, 0.0)
+        path = self._descend(guide, sr * nc + sc)
+        # Near-optimal coarse routes: cells whose detour (goal field + start field) is
+        # within ``corridor_routes`` of the best.  A part of them outside the main path's
+        # corridor that closes a loop around something (another door, the other side of a
+        # table) holds routes of their own, which the coarse wave may have misjudged by a few
+        # per cent: the whole part (grown by a coarse cell) joins the corridor.  Parts that
+        # close no loop (the flanks of the main route in open space) add nothing the fine
+        # wave needs.
+        at_start = np.zeros_like(seeds_c)
+        at_start[sr, sc] = True
+        # (only where the goal field leaves room for it: elsewhere no detour is within slack)
+        back = self._fmm(
+            np.where(at_start, -1.0, 1.0), speed_c, ~trav_c | (coarse > slack), cres, slack
+        )
+        back[sr, sc] = 0.0
+        mark = np.zeros((nr, nc), dtype=np.uint8)
+        mark.ravel()[np.asarray(path, dtype=np.int64)] = 1
+        k = math.ceil(cfg.corridor_width_m / cres)
+        disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
+        main: BoolArray = cv2.dilate(mark, disc) > 0
+        others = (coarse + back <= slack) & ~main
+        n, comp = cv2.connectedComponents(others.view(np.uint8), connectivity=8)
+        if n > 1:
+            # holes of the corridor's traversable part (it may cover small obstacles)
+            open_main = main & trav_c
+            holes = self._holes(open_main)
+            sizes = np.bincount(comp.ravel(), minlength=n)
+            extra = np.zeros_like(main)
+            routes = 0
+            for lab in np.argsort(-sizes[1:])[: 2 * cfg.corridor_max_routes] + 1:
+                part = comp == lab
+                if routes < cfg.corridor_max_routes and self._holes(open_main | part) > holes:
+                    extra |= part
+                    routes += 1
+            if routes:
+                main |= cv2.dilate(extra.view(np.uint8), np.ones((3, 3), np.uint8)) > 0
+        mr = np.flatnonzero(main.any(axis=1))
+        mc = np.flatnonzero(main.any(axis=0))
+        ra, rb, ca, cb = int(mr[0]), int(mr[-1]) + 1, int(mc[0]), int(mc[-1]) + 1
+        a, b, c, d = ra * f, min(rb * f, rows), ca * f, min(cb * f, cols)
+        inside = np.repeat(np.repeat(main[ra:rb, ca:cb], f, 0), f, 1)
+        t = trav[a:b, c:d] & inside[: b - a, : d - c]
+        s_f = seeds[a:b, c:d] & t
+        if not s_f.any():
+            return None
+        slowness = np.full(t.shape, np.inf)
+        slowness[known[a:b, c:d]] = 1.0
+        slowness[unknown[a:b, c:d]] = cfg.unknown_cost
+        # the fine wave up to what the check below accepts, plus a metre for the next steps'
+        # starts (the field is reused while the agent walks; a start beyond it replans)
+        accept = (1.0 + cfg.corridor_slack) * estimate + 2.0 * cres
+        band = accept + self.bound_margin_m
+        cost = self._fmm(np.where(s_f, -1.0, 1.0), np.where(t, 1.0 / slowness, 1.0), ~t, res, band)
+        cost[s_f] = 0.0
+        fld = _Field(r0 + a, c0 + c, cost, slowness, s_f, labels[a:b, c:d], in_region, 0.0, res=res)
+        cell = self._start_cell(fld, spec, *start)
+        if cell is None:
+            return None
+        if float(cost.flat[cell]) > accept:
+            log.debug(
+                "corridor cost %.2f vs coarse %.2f: exact wave instead", cost.flat[cell], estimate
+            )
+            return None
+        return fld
+
+    @staticmethod
+    def _holes(region: BoolArray) -> int:
+        """How many bounded holes ``region`` has (4-connected parts of its complement)."""
+        outside = np.zeros((region.shape[0] + 2, region.shape[1] + 2), np.uint8)
+        outside[1:-1, 1:-1] = ~region
+        outside[0, :] = outside[-1, :] = outside[:, 0] = outside[:, -1] = 1
+        n, _ = cv2.connectedComponents(outside, connectivity=4)
+        return int(n) - 2  # minus the region itself (label 0) and the outside
+
+    def _partial(
+        self,
+        origin: tuple[int, int],
+        slowness: F64Array,
+        traversable: BoolArray,
+        seeds: BoolArray,
+        labels: npt.NDArray[np.int32],
+        in_region: bool,
+        res: float,
+        band: float,
+        bound: float,
+    ) -> _Field | None:
+        """The first part of the ``band`` wave: travel cost up to ``bound`` (a partial field).
+
+        scikit-fmm freezes cells in order of travel cost and stops at the first one above
+        its band, so the wave with band ``bound`` is the start of the wave with the larger
+        band, step for step, and leaves out only what comes later.  It runs on a crop of the
+        window: the seeds' box plus ``bound`` (no cell farther than that from every seed costs
+        less, speeds being at most 1).  Cells outside the crop take part in the wave only
+        through a frozen cell on the crop's edge, so when the wave froze none there the crop
+        ran the same steps as the whole window; otherwise this returns None (the caller
+        computes the full field).
+        """
+        rows, cols = traversable.shape
+        seed_r, seed_c = np.nonzero(seeds)
+        m = math.ceil(bound / res) + 2
+        a, b = max(int(seed_r.min()) - m, 0), min(int(seed_r.max()) + m + 1, rows)
+        c, d = max(int(seed_c.min()) - m, 0), min(int(seed_c.max()) + m + 1, cols)
+        trav = traversable[a:b, c:d]
+        sub = self._fmm(
+            np.where(seeds[a:b, c:d], -1.0, 1.0),
+            np.where(trav, 1.0 / slowness[a:b, c:d], 1.0),
+            ~trav,
+            res,
+            bound,
+        )
+        fin = np.isfinite(sub)
+        if (
+            (a > 0 and fin[0].any())
+            or (b < rows and fin[-1].any())
+            or (c > 0 and fin[:, 0].any())
+            or (d < cols and fin[:, -1].any())
+        ):
+            log.debug("bounded wave reached its crop's edge; computing the full field")
+            return None
+        cost = np.full((rows, cols), np.inf)
+        cost[a:b, c:d] = sub
+        cost[seeds] = 0.0
+        r0, c0 = origin
+        return _Field(
+            r0,
+            c0,
+            cost,
+            slowness,
+            seeds,
+            labels,
+            in_region,
+            band,
+            res=res,
+            traversable=traversable,
+            unsure=traversable & np.isinf(cost),
+            bound=bound,
+        )
+
+    def _complete(self, fld: _Field) -> None:
+        """Replace a partial field's values by the full wave's (no-op on a complete field).
+
+        The inputs are rebuilt from the field exactly as ``_wave`` built them, so the values
+        are those the full wave would have given in the first place.
+        """
+        if fld.unsure is None:
+            return
+        trav = fld.traversable
+        assert trav is not None
+        cost = self._fmm(
+            np.where(fld.seeds, -1.0, 1.0),
+            np.where(trav, 1.0 / fld.slowness, 1.0),
+            ~trav,
+            fld.res,
+            fld.narrow,
+        )
+        cost[fld.seeds] = 0.0
+        fld.cost = cost
+        fld.unsure = None
+        fld.unsure_near = None
+        fld.bound = 0.0
+        fld.next_cell.clear()
+        self.completions += 1
+        log.debug("partial cost field completed (band %.1f)", fld.narrow)
+
+    @staticmethod
+    def _reads_unsure(fld: _Field, cells: Sequence[int]) -> bool:
+        """Whether a descent through ``cells`` read a value a partial field does not hold.
+
+        The descent reads the 8 neighbours of every cell it passes (slopes, corner checks);
+        each must be a cell the partial wave froze or one no wave reaches (untraversable).
+        """
+        if fld.unsure is None:
+            return False
+        if fld.unsure_near is None:  # unsure cells grown by one cell (8-neighbourhood)
+            grown = cv2.dilate(fld.unsure.view(np.uint8), np.ones((3, 3), np.uint8))
+            fld.unsure_near = grown.view(np.bool_)
+        return bool(fld.unsure_near.ravel()[np.asarray(cells, dtype=np.int64)].any())
 
     def _fmm(
         self, phi: F64Array, speed: F64Array, mask: BoolArray, res: float, narrow: float
@@ -543,23 +909,30 @@ class Planner:
             return region, labels
         res = spec.resolution
         reach = math.ceil(max(tolerance, 0.0) / res) + 1
-        best = np.full(shape, np.inf)
+        boxes: list[tuple[int, float, float, int, int, int, int, int, int]] = []
         for i, (gx, gy) in enumerate(goal_pts):
             gr, gc = spec.cell_of(gx, gy)
             gr -= r0
             gc -= c0
             ra, rb = max(gr - reach, 0), min(gr + reach + 1, rows)
             ca, cb = max(gc - reach, 0), min(gc + reach + 1, cols)
-            if ra >= rb or ca >= cb:
-                continue
+            if ra < rb and ca < cb:
+                boxes.append((i, gx, gy, gr, gc, ra, rb, ca, cb))
+        if not boxes:
+            return region, labels
+        # the nearest goal so far per cell, kept only over the goals' boxes
+        br, bc = min(bx[5] for bx in boxes), min(bx[7] for bx in boxes)
+        best = np.full((max(bx[6] for bx in boxes) - br, max(bx[8] for bx in boxes) - bc), np.inf)
+        for i, gx, gy, gr, gc, ra, rb, ca, cb in boxes:
             rr, cc = np.mgrid[ra:rb, ca:cb]
             wx, wy = spec.cell_to_world(rr + r0, cc + c0)
             d = np.hypot(wx - gx, wy - gy)
             inside = d <= tolerance
             own = (rr == gr) & (cc == gc)
             d = np.where(own, 0.0, d)
-            sel = (inside | own) & (d < best[ra:rb, ca:cb])
-            best[ra:rb, ca:cb][sel] = d[sel]
+            near = best[ra - br : rb - br, ca - bc : cb - bc]
+            sel = (inside | own) & (d < near)
+            near[sel] = d[sel]
             labels[ra:rb, ca:cb][sel] = i + 1
             region[ra:rb, ca:cb] |= sel
         return region, labels
@@ -592,19 +965,30 @@ class Planner:
         return seeds, new_labels
 
     def _start_cell(self, fld: _Field, spec: GridSpec, sx: float, sy: float) -> int | None:
-        """Flat window index of the cell the descent starts from, or None if unreachable."""
+        """Flat window index of the cell the descent starts from, or None if unreachable.
+
+        On a partial field, a start whose answer depends on a value it does not hold
+        completes the field first.
+        """
         rows, cols = fld.cost.shape
         r, c = spec.cell_of(sx, sy)
         r -= fld.r0
         c -= fld.c0
-        if 0 <= r < rows and 0 <= c < cols and np.isfinite(fld.cost[r, c]):
+        inside = 0 <= r < rows and 0 <= c < cols
+        if inside and np.isfinite(fld.cost[r, c]):
             return int(r * cols + c)
+        if inside and fld.unsure is not None and fld.unsure[r, c]:
+            self._complete(fld)
+            return self._start_cell(fld, spec, sx, sy)
         res = spec.resolution
         n = math.ceil(self.start_snap_m / res)
         ra, rb = max(r - n, 0), min(r + n + 1, rows)
         ca, cb = max(c - n, 0), min(c + n + 1, cols)
         if ra >= rb or ca >= cb:
             return None
+        if fld.unsure is not None and fld.unsure[ra:rb, ca:cb].any():
+            self._complete(fld)
+            return self._start_cell(fld, spec, sx, sy)
         sub = fld.cost[ra:rb, ca:cb]
         fin = np.isfinite(sub)
         if not fin.any():
@@ -620,10 +1004,17 @@ class Planner:
 
     # -- path extraction -----------------------------------------------------------------
     def _descend(self, fld: _Field, start: int) -> list[int]:
-        """8-neighbour steepest descent on the cost field down to a seed cell."""
+        """8-neighbour steepest descent on the cost field down to a seed cell.
+
+        Reads the field through flat memoryviews (Python floats: the same IEEE arithmetic
+        as numpy's scalars, so the same steps as indexing the 2-D arrays, only cheaper).
+        """
         cost = fld.cost
         rows, cols = cost.shape
-        seeds = fld.seeds
+        flat = np.ascontiguousarray(cost).reshape(-1).data
+        seed = np.ascontiguousarray(fld.seeds).reshape(-1).data
+        nbrs = [(dr, dc, d, dr * cols, dr * cols + dc) for dr, dc, d in _NBRS]
+        inf = math.inf
         memo = fld.next_cell
         path = [start]
         cur = start
@@ -631,21 +1022,22 @@ class Planner:
         while len(path) <= limit:
             nxt = memo.get(cur)
             if nxt is None:
-                r, c = divmod(cur, cols)
-                if seeds[r, c]:
+                if seed[cur]:
                     break
-                here = cost[r, c]
+                r, c = divmod(cur, cols)
+                here = flat[cur]
                 best_slope = 0.0
                 nxt = -1
-                for dr, dc, d in _NBRS:
+                for dr, dc, d, down, off in nbrs:
                     rn, cn = r + dr, c + dc
                     if 0 <= rn < rows and 0 <= cn < cols:
-                        if dr and dc and not (cost[rn, c] < math.inf and cost[r, cn] < math.inf):
-                            continue  # no corner cutting past masked cells
-                        slope = (here - cost[rn, cn]) / d
+                        # no corner cutting past masked cells
+                        if dr and dc and not (flat[cur + down] < inf and flat[cur + dc] < inf):
+                            continue
+                        slope = (here - flat[cur + off]) / d
                         if slope > best_slope:
                             best_slope = slope
-                            nxt = rn * cols + cn
+                            nxt = cur + off
                 memo[cur] = nxt
             if nxt < 0:
                 break
@@ -664,6 +1056,9 @@ class Planner:
     ) -> Path:
         _rows, cols = fld.cost.shape
         cells = self._descend(fld, start_cell)
+        if self._reads_unsure(fld, cells):
+            self._complete(fld)  # the start cell was a frozen one: its index stays
+            cells = self._descend(fld, start_cell)
         flat = np.asarray(cells, dtype=np.int64)
         rr, cc = flat // cols, flat % cols
         xs, ys = spec.cell_to_world(rr + fld.r0, cc + fld.c0)
@@ -746,19 +1141,23 @@ class Planner:
         ra, rb, ca, cb = int(rows[0]), int(rows[-1]), int(cols[0]), int(cols[-1])
         if min(ra, rb) < 0 or min(ca, cb) < 0 or max(ra, rb) >= h or max(ca, cb) >= w:
             return False
-        slow = fld.slowness[rows, cols]
-        mean = float(slow.mean())
-        # a finite mean implies finite samples; only a non-finite one needs the full test
-        if not math.isfinite(mean) and not np.isfinite(slow).all():
+        # flat indices into the (contiguous) slowness: the same cells as 2-D indexing
+        flat = fld.slowness.reshape(-1)
+        at = rows * w + cols
+        # np.mean's own arithmetic (pairwise add.reduce, then one division), without its
+        # Python-level wrapper; slowness is >= 1 or inf, never NaN, so a finite mean means
+        # every sample is finite
+        mean = float(np.add.reduce(flat.take(at))) / k
+        if not math.isfinite(mean):
             return False
         # samples are < 1 cell apart, so a diagonal jump between consecutive sample cells
-        # crosses one of the two cells beside the corner: require both (conservative cover)
-        diag = (rows[1:] != rows[:-1]) & (cols[1:] != cols[:-1])
-        if diag.any():
-            side_a = fld.slowness[rows[1:][diag], cols[:-1][diag]]
-            side_b = fld.slowness[rows[:-1][diag], cols[1:][diag]]
-            if not (np.isfinite(side_a).all() and np.isfinite(side_b).all()):
-                return False
+        # crosses one of the two cells beside the corner: require both (conservative cover).
+        # Beside a straight step those cells are the samples' own (finite, see above), so
+        # every step can be checked alike: (row k+1, col k) and (row k, col k+1)
+        dc = np.diff(cols)
+        beside = np.add.reduce(flat.take(at[1:] - dc)) + np.add.reduce(flat.take(at[:-1] + dc))
+        if not math.isfinite(float(beside)):
+            return False
         seg_cost = length * mean
         return bool(seg_cost <= float(cum[j] - cum[i]) * (1.0 + 1e-3) + 1e-9)
 
