@@ -313,7 +313,8 @@ class _Checker:
                     raise self.fail(f"{path}.params.{pname}", str(exc)) from None
             choices = spec.choices.get(pname)
             if choices is not None:
-                if value not in choices:
+                # a list or mapping (unhashable) is never one of the choices
+                if not isinstance(value, str) or value not in choices:
                     raise self.fail(
                         f"{path}.params.{pname}",
                         f"{value!r}: choose from {', '.join(choices)}",

@@ -337,3 +337,19 @@ def test_cli_tree_list_and_schema(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["tree", "schema"]) == 0
     assert capsys.readouterr().out == tree_file_schema_text()
     assert main(["tree", "show", "nope"]) == 2
+
+
+def test_a_list_where_a_decorator_takes_a_word_is_a_clear_error() -> None:
+    """Found by the tree-file fuzzer: ``policy: []`` crashed the checker with "unhashable
+    type: 'list'" instead of naming the field and its choices."""
+    from sapnav_bt.trees.files import loads_tree_file
+    from sapnav_bt.trees.spec import TreeFileError
+
+    text = (
+        "name: bad\nroot:\n  decorator:\n    type: OneShot\n    params: {policy: []}\n"
+        "    child: {leaf: {type: GiveUp}}\n"
+    )
+    with pytest.raises(TreeFileError) as info:
+        loads_tree_file(text, source="bad.yaml")
+    msg = str(info.value)
+    assert "bad.yaml" in msg and "root.decorator.params.policy" in msg and "choose from" in msg
