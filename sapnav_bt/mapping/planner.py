@@ -16,8 +16,13 @@ Traversability (speed of the wave, in metres of cost per metre):
 Cost follows the explored area, not the whole map: the field is computed only inside a window
 (the explored bounding box, start and goal, plus ``window_margin_m``), and within a narrow
 band of travel time sized from the start-goal distance (widened to the whole window when the
-start is not reached).  The path is the 8-neighbour steepest descent from the start, then
+start is not reached); the band's wave runs first only up to a bound on the start's cost and
+is completed when a query needs more (the same values either way: ``Planner``'s
+``bound_factor``).  The path is the 8-neighbour steepest descent from the start, then
 shortened by line-of-sight shortcuts that never raise the path's cost.
+
+``PlannerConfig.coarse_corridor`` (off by default) trades exactness for speed on cold plans:
+coarse waves pick a corridor and the fine wave runs only inside it (``Planner._corridor``).
 """
 
 from __future__ import annotations
