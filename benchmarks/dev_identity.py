@@ -1,8 +1,9 @@
 """Check that a code change leaves the ``dev`` results identical, record for record.
 
-A refactor that must not change behaviour is checked against the committed ``results/dev``
-records without the 40-minute full run: a fixed subset of ``dev`` episodes (chosen to cover
-every variant's failure causes at every level, cheapest first) is rerun for every variant, and
+A refactor that must not change behaviour is checked against the newest committed
+``results/dev-YYYY-MM-DD`` records without the 40-minute full run: a fixed subset of ``dev``
+episodes (chosen to cover every variant's failure causes at every level, cheapest first) is
+rerun for every variant, and
 each new record is compared with the committed one field by field (``wall_time_s`` and the
 suite label excepted)::
 
@@ -56,9 +57,22 @@ def choose(records: list[dict], episodes: list[dict], per_level: int) -> list[di
     return chosen
 
 
+def _latest_reference() -> Path:
+    """The newest dated ``results/dev-YYYY-MM-DD`` run (names sort by date), else
+    ``results/dev``: the records the current code is meant to reproduce."""
+    dated = sorted(
+        p for p in (ROOT / "results").glob("dev-????-??-??") if (p / "results.jsonl").is_file()
+    )
+    return dated[-1] if dated else ROOT / "results" / "dev"
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--reference", default=str(ROOT / "results" / "dev"))
+    p.add_argument(
+        "--reference",
+        default=str(_latest_reference()),
+        help="a results folder (default: the newest results/dev-YYYY-MM-DD, else results/dev)",
+    )
     p.add_argument("--per-level", type=int, default=6)
     p.add_argument("--all", action="store_true", help="the whole suite")
     p.add_argument("--workers", type=int, default=2)
