@@ -70,7 +70,7 @@ class Explore(SapNavBehaviour):
                 skip = world.unreachable_frontiers_tight if tight else world.unreachable_frontiers
                 if layer:
                     frontier = world.best_frontier(prev, exclude=skip, tight_layer=True)
-                else:
+                else:  # the keyword only when needed: worlds written before it still work
                     frontier = world.best_frontier(prev, exclude=skip)
                 if frontier is None:
                     break

@@ -316,14 +316,11 @@ class ObstacleMap:
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         xs = pose.x + ahead * c - t * s
         ys = pose.y + ahead * s + t * c
-        m = 2.0 * (self._r_cells + 1) * res
-        self.maps.ensure_covers(
-            float(xs.min()) - m, float(ys.min()) - m, float(xs.max()) + m, float(ys.max()) + m
-        )
+        x0, x1, y0, y1 = float(xs.min()), float(xs.max()), float(ys.min()), float(ys.max())
+        m = 2.0 * (self._r_cells + 1) * res  # room for the navigable margin, as in update()
+        self.maps.ensure_covers(x0 - m, y0 - m, x1 + m, y1 + m)
         spec = self.maps.spec
-        rows, cols = self.maps.window(
-            float(xs.min()), float(ys.min()), float(xs.max()), float(ys.max())
-        )
+        rows, cols = self.maps.window(x0, y0, x1, y1)
         rr, cc = spec.world_to_cell(xs, ys)
         obstacle = self.maps[OBSTACLE]
         fresh = int((~obstacle[rr, cc]).sum())
