@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import subprocess
 import sys
 import tempfile
@@ -58,10 +59,13 @@ def choose(records: list[dict], episodes: list[dict], per_level: int) -> list[di
 
 
 def _latest_reference() -> Path:
-    """The newest dated ``results/dev-YYYY-MM-DD`` run (names sort by date), else
-    ``results/dev``: the records the current code is meant to reproduce."""
+    """The newest dated ``results/dev-YYYY-MM-DD`` run, else ``results/dev``: the records the
+    current code is meant to reproduce.  A second full run on one day is ``dev-YYYY-MM-DDb``
+    (then ``c``, ...); names sort by date, then by that letter."""
     dated = sorted(
-        p for p in (ROOT / "results").glob("dev-????-??-??") if (p / "results.jsonl").is_file()
+        p
+        for p in (ROOT / "results").glob("dev-????-??-??*")
+        if re.fullmatch(r"dev-\d{4}-\d{2}-\d{2}[b-z]?", p.name) and (p / "results.jsonl").is_file()
     )
     return dated[-1] if dated else ROOT / "results" / "dev"
 
