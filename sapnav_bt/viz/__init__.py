@@ -4,9 +4,11 @@
   episode (camera, the agent's own maps, the behaviour tree, events, counters) to a rerun
   ``.rrd`` file or a live viewer (``sapnav run --record FILE.rrd``);
 * :func:`~sapnav_bt.viz.tree_display.tree_to_graph`,
+  :func:`~sapnav_bt.viz.tree_display.indented_layout` (what recordings use),
   :func:`~sapnav_bt.viz.tree_display.tree_layout` and
   :func:`~sapnav_bt.viz.tree_display.status_markdown` — a py_trees tree as a status-coloured
-  graph with tidy top-down node positions, or a markdown snapshot, for any viewer;
+  graph with indented (file-explorer) or tidy top-down node positions, or a markdown
+  snapshot, for any viewer;
 * ``sapnav_bt.viz.topdown`` — a top-down PNG of an episode (it reads the simulator, so it is
   not imported here: this package stays usable without ``sapnav_bt.sim``).
 
@@ -17,6 +19,7 @@ from .recording import EpisodeRecorder, default_blueprint, label_colour
 from .tree_display import (
     STATUS_COLOURS,
     NodeBox,
+    indented_layout,
     status_colour,
     status_markdown,
     tree_layout,
@@ -28,6 +31,7 @@ __all__ = [
     "EpisodeRecorder",
     "NodeBox",
     "default_blueprint",
+    "indented_layout",
     "label_colour",
     "status_colour",
     "status_markdown",

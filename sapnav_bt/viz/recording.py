@@ -85,10 +85,10 @@ from ..trees.agent import NavAgent
 from . import qssr_avv_layers as qa
 from .tree_display import (
     NodeBox,
+    indented_layout,
     status_colour,
     status_map,
     status_markdown,
-    tree_layout,
     tree_to_graph,
 )
 
@@ -422,7 +422,7 @@ class EpisodeRecorder:
         )
         nodes, edges = tree_to_graph(root)
         if root is not self._graph_root:  # a new tree: lay it out, log its edges once
-            self._layout = tree_layout(root)
+            self._layout = indented_layout(root)
             self._graph_root = root
             rec.log("tree/graph", rr.GraphEdges(edges=edges, graph_type="directed"))
         boxes = [self._layout[n[0]] for n in nodes]
@@ -888,7 +888,10 @@ def default_blueprint() -> rrb.Blueprint:
                     rrb.TextLogView(name="events", origin="events"),
                     rrb.TextLogView(name="blackboard", origin="blackboard"),
                 ),
+                row_shares=[2.0, 1.0],
             ),
+            # the tree column gets a larger share: its labels are the smallest text on screen
+            column_shares=[1.0, 1.0, 1.3],
         ),
         collapse_panels=False,
     )

@@ -105,6 +105,9 @@ BOX_HEIGHT = 24.0
 #: Horizontal gap between neighbouring subtrees and vertical distance between levels.
 H_GAP = 16.0
 LEVEL_HEIGHT = 110.0
+#: The indented layout's row pitch and per-level indent (see :func:`indented_layout`).
+ROW_HEIGHT = 28.0
+INDENT = 28.0
 
 
 @dataclass(frozen=True)
@@ -192,3 +195,27 @@ def status_markdown(root: Behaviour, title: str = "") -> str:
     body = str(py_trees.display.unicode_tree(root, show_status=True))
     head = f"### {title}\n\n" if title else ""
     return f"{head}```text\n{body.rstrip()}\n```\n"
+
+
+def indented_layout(root: Behaviour) -> dict[str, NodeBox]:
+    """Positions as in a file explorer or py_trees' ASCII tree: one node per row, in the
+    order the tree ticks them (depth first), each indented ``INDENT`` per level.
+
+    The tidy top-down layout of :func:`tree_layout` is as wide as all leaves side by side
+    (SAP-Nav's region tree: about 2 300 × 660 units), so in a viewer panel a third of a
+    screen wide its labels shrink to a few pixels. This one is about 370 × 810 units for
+    the same tree: tall and narrow, like the panel, so the viewer's zoom-to-fit keeps the
+    labels about three times larger. Boxes never overlap (one per row); every child sits
+    below its parent and one indent to its right; siblings share a left edge, in order.
+    """
+    out: dict[str, NodeBox] = {}
+    row = 0
+    stack: list[tuple[Behaviour, int]] = [(root, 0)]
+    while stack:
+        node, depth = stack.pop()
+        w = box_width(str(node.name))
+        left = depth * INDENT
+        out[node_id(node)] = NodeBox(node_id(node), left + w / 2, row * ROW_HEIGHT, w, BOX_HEIGHT)
+        row += 1
+        stack.extend((c, depth + 1) for c in reversed(list(node.children)))
+    return out

@@ -39,7 +39,15 @@ from sapnav_bt.trees.agent import NavAgent
 from sapnav_bt.trees.builders import build_tree
 from sapnav_bt.viz import EpisodeRecorder, status_markdown, tree_to_graph
 from sapnav_bt.viz.recording import COLOUR_BINS, _binned, _MapFrame
-from sapnav_bt.viz.tree_display import LEVEL_HEIGHT, NodeBox, box_width, tree_layout
+from sapnav_bt.viz.tree_display import (
+    INDENT,
+    LEVEL_HEIGHT,
+    ROW_HEIGHT,
+    NodeBox,
+    box_width,
+    indented_layout,
+    tree_layout,
+)
 
 MAX_STEPS = 40
 EXPECTED = (
@@ -238,10 +246,10 @@ def test_map_images_may_grow_and_encoded_images_never_change_size(
     assert shapes == {(120, 160, 3)}
 
 
-def test_graph_nodes_carry_the_tidy_tree_positions(
+def test_graph_nodes_carry_the_indented_tree_positions(
     recorded: tuple[Path, EpisodeResult, list[int]],
 ) -> None:
-    """Every tick's GraphNodes has one position per node, the same tidy layout each tick."""
+    """Every tick's GraphNodes has one position per node, the same indented layout each tick."""
     path, _, steps = recorded
     ids = _rows(path, "tree/graph", "GraphNodes:node_ids")
     pos = dict(_rows(path, "tree/graph", "GraphNodes:positions"))
@@ -342,6 +350,43 @@ def _check_layout(root: py_trees.behaviour.Behaviour) -> None:
         for a, b in pairwise(kids):
             assert a.x + a.width / 2 < b.x - b.width / 2
     assert boxes[str(root.id)].y == 0.0
+
+
+@pytest.mark.parametrize("name", ["vlfm", "sapnav"])
+def test_indented_layout_is_one_row_per_node_in_tick_order(name: str) -> None:
+    """No overlaps; each child one indent right of its parent, below it, siblings in order;
+    and the layout is far narrower than the tidy one (why recordings use it)."""
+    root = build_tree(name, Granularity.REGION, SapNavConfig())
+    boxes = indented_layout(root)
+    nodes = list(root.iterate())
+    assert len(boxes) == len(nodes)
+    assert not [(a.id, b.id) for a, b in combinations(boxes.values(), 2) if a.overlaps(b)]
+    # rows follow py_trees' own depth-first order (the order the tree ticks its children)
+    ordered = sorted(boxes.values(), key=lambda b: b.y)
+    assert [b.id for b in ordered] == _preorder(root)
+    assert [b.y for b in ordered] == [k * ROW_HEIGHT for k in range(len(nodes))]
+    for node in nodes:
+        me = boxes[str(node.id)]
+        assert me.width == box_width(node.name)
+        left = me.x - me.width / 2
+        for a, b in pairwise([boxes[str(c.id)] for c in node.children]):
+            assert a.y < b.y and a.x - a.width / 2 == b.x - b.width / 2
+        for c in node.children:
+            k = boxes[str(c.id)]
+            assert k.y > me.y and k.x - k.width / 2 == pytest.approx(left + INDENT)
+    if name == "sapnav":
+        assert _span(list(boxes.values())) < 0.3 * _span(list(tree_layout(root).values()))
+
+
+def _span(boxes: list[NodeBox]) -> float:
+    return max(b.x + b.width / 2 for b in boxes) - min(b.x - b.width / 2 for b in boxes)
+
+
+def _preorder(root: py_trees.behaviour.Behaviour) -> list[str]:
+    out = [str(root.id)]
+    for c in root.children:
+        out += _preorder(c)
+    return out
 
 
 def test_two_recorders_coexist(tmp_path: Path) -> None:
