@@ -226,9 +226,18 @@ class Verify(SapNavBehaviour):
             return Status.FAILURE
         goal = self.goal
         try:
-            answer = self.perception.verify(
-                view.observation, view.detection, goal.category, goal.attributes
-            )
+            if goal.relations:  # judged structurally (their flat mirrors are not repeated)
+                answer = self.perception.verify(
+                    view.observation,
+                    view.detection,
+                    goal.category,
+                    goal.attributes,
+                    relations=goal.relations,
+                )
+            else:
+                answer = self.perception.verify(
+                    view.observation, view.detection, goal.category, goal.attributes
+                )
         except PerceptionError as exc:  # policy: an unanswerable verification rejects
             avv.record_verdict(cid, False, f"model error: {exc}")
             self.bb.set("rejection", f"verification: model error: {exc}")

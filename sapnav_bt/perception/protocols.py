@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Protocol, runtime_checkable
 
-from ..core.types import AttributeSpec, Observation
+from ..core.types import AttributeSpec, Observation, Relation
 from .answers import (
     Detection,
     ParsedGoal,
@@ -63,7 +63,13 @@ class SufficiencyScorer(Protocol):
 
 @runtime_checkable
 class TargetVerifier(Protocol):
-    """Does the highlighted candidate match the category, and does each attribute hold?"""
+    """Does the highlighted candidate match the category, and does each attribute hold?
+
+    ``category`` is the goal's text (a vocabulary name or any phrase). A backend that judges
+    structured relations (``Goal.relations``) takes them as the keyword ``relations`` and
+    answers one verdict per relation after the attribute verdicts; callers pass the keyword
+    only when a goal has relations, so a backend without it keeps working for other goals.
+    """
 
     def verify(
         self,
@@ -72,7 +78,7 @@ class TargetVerifier(Protocol):
         category: str,
         attributes: Sequence[AttributeSpec] = (),
     ) -> Verification:
-        """The category verdict and one verdict per attribute."""
+        """The category verdict and one verdict per attribute (and per relation)."""
         ...
 
 
@@ -134,8 +140,9 @@ class PerceptionPort(Protocol):
         candidate: Detection,
         category: str,
         attributes: Sequence[AttributeSpec],
+        relations: Sequence[Relation] = (),
     ) -> Verification:
-        """Category and attribute verification of a highlighted candidate."""
+        """Category, attribute and relation verification of a highlighted candidate."""
         ...
 
     def encode_scene(self, observation: Observation) -> SceneLogits:

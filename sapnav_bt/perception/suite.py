@@ -14,7 +14,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from ..core.types import AttributeSpec, Observation
+from ..core.types import AttributeSpec, Observation, Relation
 from .answers import (
     CallStats,
     Detection,
@@ -173,10 +173,22 @@ class PerceptionSuite:
         candidate: Detection,
         category: str,
         attributes: Sequence[AttributeSpec] = (),
+        relations: Sequence[Relation] = (),
     ) -> Verification:
-        """Category and attribute verification of a highlighted candidate."""
+        """Category, attribute and relation verification of a highlighted candidate.
+
+        ``relations`` reach the backend as a keyword only when there are some, so verifiers
+        written before structured relations keep answering goals without them."""
         attrs = tuple(attributes)
-        key = (view_key(observation), *detection_key(candidate), category, attrs)
+        rels = tuple(relations)
+        key = (view_key(observation), *detection_key(candidate), category, attrs, rels)
+        verifier: Any = self.verifier
+        if rels:
+            return self._call(
+                "verify",
+                key,
+                lambda: verifier.verify(observation, candidate, category, attrs, relations=rels),
+            )
         return self._call(
             "verify", key, lambda: self.verifier.verify(observation, candidate, category, attrs)
         )

@@ -44,7 +44,7 @@ from ..avv.service import CandidateLog, SufficiencyResult, VerificationView
 from ..avv.viewpoints import ViewpointChoice
 from ..blackboard.ports import AVVPort, ObjectsPort, QSSRPort, WorldPort
 from ..core.errors import InputError, ModelServerError, PerceptionError
-from ..core.types import Action, AttributeSpec, Goal, Observation, Pose
+from ..core.types import Action, AttributeSpec, Goal, Observation, Pose, Relation
 from ..core.vocabulary import load_vocabulary
 from ..mapping.frontiers import Frontier
 from ..mapping.object_map import CandidateView, ObjectCandidate
@@ -635,8 +635,10 @@ class FakePerception:
         candidate: Detection,
         category: str,
         attributes: Sequence[AttributeSpec],
+        relations: Sequence[Relation] = (),
     ) -> Verification:
-        """The next scripted verification (``default_verification`` once it is empty)."""
+        """The next scripted verification (``default_verification`` once it is empty);
+        ``relations`` are accepted (the real port takes them) but not scripted."""
         self._ask("verify", [observation], candidate, category, tuple(attributes))
         if not self.verifications and self.default_verification is not None:
             return VerifyAnswer(self.default_verification).answer(attributes)

@@ -341,13 +341,19 @@ def test_needs_sim_privileged(hall: World) -> None:
             call()
 
 
-def test_unknown_category(hall: World) -> None:
+def test_out_of_vocabulary_prompt_matches_nothing(hall: World) -> None:
+    """A text prompt outside the vocabulary is a prompt like any other (issue 14): one that
+    names nothing in the vocabulary fires on nothing and verifies like an unrelated category.
+    A region description must still name a category (the region matcher parses it)."""
     o = hall.observe(Pose(x=6.0, y=2.0, yaw=0.0))
-    with pytest.raises(UnknownCategoryError, match="flibbert"):
-        SimDetector().detect(o, ["armchair", "flibbert"])
-    det = Detection(label="armchair", score=0.9, box=(0, 0, 10, 10))
-    with pytest.raises(UnknownCategoryError):
-        SimTargetVerifier().verify(o, det, "flibbert")
+    cfg = SimPerceptionConfig.profile("perfect")
+    both = SimDetector(cfg).detect(o, ["armchair", "flibbert"])
+    alone = SimDetector(cfg).detect(o, ["armchair"])
+    assert [d.label for d in both] == [d.label for d in alone] and alone
+    assert SimDetector(cfg).detect(o, ["flibbert"]) == []
+    arm = _mask_detection(o, hall.iid("arm"))
+    assert not SimTargetVerifier(cfg).verify(o, arm, "flibbert").category_match
+    assert SimTargetVerifier(cfg).verify(o, arm, "armchair").category_match
     with pytest.raises(UnknownCategoryError):
         SimRegionMatcher().match_region([o], "a shiny thing")
 

@@ -87,6 +87,18 @@ class DetectorParams(_Section):
         0.75, ge=0.0, le=1.0, description="score multiplier of confused / false detections"
     )
     mask_noise_px: int = Field(2, ge=0, le=10, description="max erosion/dilation of masks")
+    graded: bool = Field(
+        True,
+        description="text prompts fire with the vocabulary's graded similarity (recall and "
+        "score × s); off: a prompt fires fully on what it covers and never on anything else",
+    )
+    phrase_similarity: float = Field(
+        0.7,
+        ge=0.0,
+        le=1.0,
+        description="similarity factor of an out-of-vocabulary phrase on its vocabulary "
+        "matches (a narrower, rarer text: the vocabulary's narrower-prompt discount)",
+    )
 
 
 class RoomClassifierParams(_Section):
@@ -176,10 +188,14 @@ class VerifierParams(_Section):
     size: AttributeCurve = AttributeCurve(p_min=0.55, p_max=0.88)
     shape: AttributeCurve = AttributeCurve(p_min=0.55, p_max=0.88)
     material: AttributeCurve = AttributeCurve(p_min=0.50, p_max=0.80)
-    relation_unseen_yes: float = Field(
-        0.40, ge=0.0, le=1.0, description="P(yes) for a relation whose reference is not in view"
+    relation: AttributeCurve = Field(
+        AttributeCurve(p_min=0.60, p_max=0.92),
+        description="right relation verdict with its anchor in view, at the view quality of "
+        "target and anchor (spatial relations are harder for VLMs than colour)",
     )
-    near_distance: float = Field(1.5, gt=0.0, description="'near' means centres within (m)")
+    relation_unseen_yes: float = Field(
+        0.40, ge=0.0, le=1.0, description="P(yes) for a relation whose anchor is not in view"
+    )
     confidence_sigma: float = Field(0.05, ge=0.0)
 
 
@@ -232,6 +248,8 @@ _PERFECT: dict[str, Any] = {
         "fp_poor": 0.0,
         "score_sigma": 0.0,
         "mask_noise_px": 0,
+        "graded": False,
+        "phrase_similarity": 1.0,
     },
     "room_classifier": {
         "beta": 20.0,
@@ -263,6 +281,7 @@ _PERFECT: dict[str, Any] = {
         "size": {"p_min": 1.0, "p_max": 1.0},
         "shape": {"p_min": 1.0, "p_max": 1.0},
         "material": {"p_min": 1.0, "p_max": 1.0},
+        "relation": {"p_min": 1.0, "p_max": 1.0},
         "confidence_sigma": 0.0,
     },
     "scene_encoder": {"alpha_obj": 3.0, "alpha_floor": 20.0, "sigma": 0.0},
@@ -312,6 +331,7 @@ _HARD: dict[str, Any] = {
         "size": {"p_min": 0.5, "p_max": 0.8},
         "shape": {"p_min": 0.5, "p_max": 0.8},
         "material": {"p_min": 0.5, "p_max": 0.72},
+        "relation": {"p_min": 0.5, "p_max": 0.85},
     },
     "scene_encoder": {"alpha_floor": 1.0, "sigma": 1.3},
     "image_text": {"sigma": 0.06, "dist_mid": 3.0},

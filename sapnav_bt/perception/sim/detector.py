@@ -27,7 +27,8 @@ from ...core.types import Observation
 from ...core.vocabulary import load_vocabulary
 from ..answers import Detection
 from .config import DetectorParams, SimPerceptionConfig, falloff, lerp, rise
-from .evidence import EvidenceCache, ViewEvidence, answer_rng
+from .evidence import EvidenceCache, ViewEvidence, answer_rng, require_privileged
+from .prompts import goal_hints, normalise_prompt, prompt_matcher
 
 
 class SimDetector:
@@ -67,19 +68,28 @@ class SimDetector:
         return lerp(self.params.fp_good, self.params.fp_poor, 1.0 - evidence)
 
     def detect(self, observation: Observation, queries: Sequence[str]) -> list[Detection]:
-        """Detections of the queried categories, best score first."""
+        """Detections of the queried text prompts, best score first.
+
+        A query is a vocabulary name or synonym (labelled with its canonical category) or any
+        other phrase (labelled with the phrase); see :mod:`.prompts` for how a phrase matches
+        object categories and with which graded similarity.
+        """
         voc = load_vocabulary()
-        canon = [voc.canonical_category(q) for q in queries]
-        wanted = set(canon)
+        p = self.params
+        pm = prompt_matcher(p.phrase_similarity)
+        hints = goal_hints(require_privileged(observation).episode.goal)
+        resolved = [pm.resolve(q, hints.get(normalise_prompt(q))) for q in queries]
+        prompts = tuple({r.label: r for r in resolved}.values())
+        wanted = {r.label for r in prompts}
         ev = self.cache.get(observation)
         rng = answer_rng(observation, "detect|" + "|".join(sorted(wanted)))
-        p = self.params
         n = ev.iids.size
         # fixed draw layout so answers do not depend on which instances are relevant
         u_det, u_conf, u_pick, u_fp = rng.random((4, max(n, 1)))
         noise = rng.normal(0.0, 1.0, size=max(n, 1))
         mask_r = rng.integers(-p.mask_noise_px, p.mask_noise_px + 1, size=max(n, 1))
         fp_pick = rng.random(max(n, 1))
+        u_sim = rng.random(max(n, 1))  # drawn last: the earlier draws are as before it existed
         out: list[Detection] = []
         img = float(ev.image_pixels)
         for i in range(n):
@@ -92,14 +102,22 @@ class SimDetector:
             label: str | None = None
             factor = 1.0
             if u_det[i] < p.r_max * e:
-                label = cat
+                seen = cat
                 if conf and u_conf[i] < self.confusion(e):
                     options = sorted(conf)
-                    label = options[int(u_pick[i] * len(options)) % len(options)]
+                    seen = options[int(u_pick[i] * len(options)) % len(options)]
                     factor = p.wrong_label_score_factor
-            if label not in wanted:
+                # the prompt that fires most strongly on what the model saw, graded
+                if p.graded:
+                    best, s = pm.best(prompts, seen)
+                else:  # an oracle fires on exactly what each prompt covers
+                    best, s = pm.covering(prompts, seen)
+                if s >= 1.0 or (s > 0.0 and u_sim[i] < s):
+                    label = best
+                    factor *= s
+            if label is None:
                 # prompt-conditioned false positive: a confusable object taken for a query
-                fp_targets = sorted(q for q in wanted if q in conf)
+                fp_targets = sorted(q.label for q in prompts if cat in pm.confusable(q))
                 size = rise(math.log10(frac), p.size_mid_log10, p.size_scale)
                 if fp_targets and u_fp[i] < self.false_positive(e) * size:
                     label = fp_targets[int(fp_pick[i] * len(fp_targets)) % len(fp_targets)]

@@ -13,7 +13,8 @@ seeded noise model whose accuracy follows that evidence (``docs/perception-sim.m
   visible fraction, pixel size, viewing angle and distance, then ±1 noise.
 * :class:`SimTargetVerifier` — right answers with ``p_min + (p_max - p_min) · q`` for the
   view's true (noise-free) quality ``q``; confusable categories accepted more at poor views;
-  attributes by difficulty; relations need their reference object in view.
+  attributes by difficulty; relations are judged from the true geometry
+  (``sim.relations.relation_holds``) towards anchors in view, a guess without one.
 """
 
 from __future__ import annotations
@@ -26,8 +27,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ...core.errors import InputError, PerceptionError, UnknownCategoryError
-from ...core.types import AttributeSpec, Observation
+from ...core.types import RELATION_KINDS, Anchor, AttributeSpec, Observation, Relation
 from ...core.vocabulary import load_vocabulary
+from ...sim.house import HouseObject
+from ...sim.relations import is_object_relation, relation_holds
 from ..answers import (
     AttributeVerdict,
     Detection,
@@ -39,6 +42,7 @@ from ..answers import (
 )
 from .config import SimPerceptionConfig, SufficiencyParams, falloff, lerp, rise
 from .evidence import EvidenceCache, ViewEvidence, answer_rng, require_privileged
+from .prompts import goal_hints, normalise_prompt, prompt_matcher
 
 F64 = npt.NDArray[np.float64]
 
@@ -388,7 +392,7 @@ class SimTargetVerifier:
             "size": p.size,
             "shape": p.shape,
             "material": p.material,
-            "relation": p.colour,
+            "relation": p.relation,
         }
         if kind not in curves:
             # instructions may name kinds the simulated world does not model ("striped")
@@ -405,37 +409,62 @@ class SimTargetVerifier:
         candidate: Detection,
         category: str,
         attributes: Sequence[AttributeSpec] = (),
+        relations: Sequence[Relation] = (),
     ) -> Verification:
-        """The category verdict and one verdict per attribute (all seeded)."""
-        voc = load_vocabulary()
-        asked = voc.canonical_category(category)
+        """The category verdict and one verdict per attribute, then per relation (seeded).
+
+        ``category`` is a text prompt (a vocabulary name or any phrase, see :mod:`.prompts`).
+        With structured ``relations`` the flat ``relation`` attributes among ``attributes``
+        are their mirror (``RuleBasedParser.mirror``) and are not judged twice: each relation
+        gets one verdict (an ``AttributeVerdict`` whose attribute is the relation's flat form,
+        its ``text`` the relation's phrase), after the other attributes' verdicts. A flat
+        relation attribute without structured relations is judged as the relation it names.
+        """
+        pm = prompt_matcher(self.config.detector.phrase_similarity)
+        priv = require_privileged(observation)
+        asked_p = pm.resolve(
+            category, goal_hints(priv.episode.goal).get(normalise_prompt(category))
+        )
+        asked = asked_p.label
         p = self.config.verifier
         ev = self.cache.get(observation)
         pos = candidate_position(ev, candidate)
         attr_key = ";".join(a.model_dump_json() for a in attributes)
+        if relations:
+            attr_key += "|rel:" + ";".join(r.model_dump_json() for r in relations)
         rng = answer_rng(
             observation, f"verify|{asked}|{candidate.label}|{candidate.box}|{attr_key}"
         )
         u = rng.random(2 + 2 * len(attributes))
         jitter = rng.normal(0.0, p.confidence_sigma, size=1 + len(attributes))
+        # drawn after the attribute draws, which are therefore as before relations existed
+        u_rel = rng.random(len(relations))
+        jitter_rel = rng.normal(0.0, p.confidence_sigma, size=len(relations))
+        judged = [
+            (k, a) for k, a in enumerate(attributes) if not (relations and a.kind == "relation")
+        ]
         if pos is None:
             cat_ok = bool(u[0] < p.no_object_accept)
+            unseen = [(a, float(u[2 + 2 * k])) for k, a in judged] + [
+                (relation_spec(r), float(u_rel[j])) for j, r in enumerate(relations)
+            ]
             verdicts = tuple(
-                AttributeVerdict(
-                    attribute=a, holds=bool(u[2 + 2 * k] < p.relation_unseen_yes), confidence=0.5
-                )
-                for k, a in enumerate(attributes)
+                AttributeVerdict(attribute=a, holds=bool(x < p.relation_unseen_yes), confidence=0.5)
+                for a, x in unseen
             )
             return Verification(category_match=cat_ok, confidence=0.5, attributes=verdicts)
         qv, qp = view_quality(ev, pos, self.config.sufficiency)
         q = 0.5 * (qv + qp)
         iid = int(ev.iids[pos])
         true_cat = ev.category(pos)
-        if true_cat == asked:
+        if pm.covers(asked_p, true_cat):  # a side table is a table
             p_right = lerp(p.p_max, p.p_min, 1.0 - q)
             cat_ok = bool(u[0] < p_right)
         else:
-            if asked in voc.confusable(true_cat):
+            related = bool(
+                pm.similarity(asked_p, true_cat) > 0.0 or true_cat in pm.confusable(asked_p)
+            )
+            if related:  # a look-alike: a sibling kind, a narrower kind, a confusable
                 p_accept = lerp(p.confusable_accept_good, p.confusable_accept_poor, 1.0 - q)
             else:
                 p_accept = p.unrelated_accept
@@ -443,25 +472,30 @@ class SimTargetVerifier:
             cat_ok = bool(u[0] < p_accept)
         conf = float(np.clip(p_right + jitter[0], 0.0, 1.0))
         verdicts_l: list[AttributeVerdict] = []
-        for k, a in enumerate(attributes):
-            holds, conf_a = self._attribute(ev, iid, a, q, float(u[2 + 2 * k]))
+        for k, a in judged:
+            if a.kind == "relation":
+                rel = flat_relation(a)
+                if rel is None:
+                    raise InputError(
+                        f"unknown relation {a.relation!r} in attribute {a.phrase()!r}",
+                        field="attributes",
+                    )
+                holds, conf_a = self._relation(ev, iid, rel, q, float(u[2 + 2 * k]))
+            else:
+                holds, conf_a = self._attribute(ev, iid, a, q, float(u[2 + 2 * k]))
             conf_a = float(np.clip(conf_a + jitter[1 + k], 0.0, 1.0))
             verdicts_l.append(AttributeVerdict(attribute=a, holds=holds, confidence=conf_a))
+        for j, r in enumerate(relations):
+            holds, conf_r = self._relation(ev, iid, r, q, float(u_rel[j]))
+            conf_r = float(np.clip(conf_r + jitter_rel[j], 0.0, 1.0))
+            verdicts_l.append(
+                AttributeVerdict(attribute=relation_spec(r), holds=holds, confidence=conf_r)
+            )
         return Verification(category_match=cat_ok, confidence=conf, attributes=tuple(verdicts_l))
 
     def attribute_truth(self, ev: ViewEvidence, iid: int, attribute: AttributeSpec) -> bool:
-        """Whether an attribute truly holds for an instance (ground truth)."""
+        """Whether a (non-relation) attribute truly holds for an instance (ground truth)."""
         obj = ev.world.objects[iid]
-        if attribute.kind == "relation":
-            ref = load_vocabulary().canonical_category(attribute.value)
-            house = ev.world.raster.house
-            x, y = float(ev.world.x[iid]), float(ev.world.y[iid])
-            return any(
-                o.category == ref
-                and getattr(obj, "id", None) != o.id
-                and math.hypot(o.x - x, o.y - y) <= self.config.verifier.near_distance
-                for o in house.objects
-            )
         held = getattr(obj, "attributes", {})
         return bool(held.get(attribute.kind) == attribute.value)
 
@@ -469,17 +503,87 @@ class SimTargetVerifier:
         self, ev: ViewEvidence, iid: int, attribute: AttributeSpec, q: float, u: float
     ) -> tuple[bool, float]:
         truth = self.attribute_truth(ev, iid, attribute)
-        if attribute.kind == "relation":
-            ref = load_vocabulary().canonical_category(attribute.value)
-            min_px = self.config.detector.min_pixel_fraction * ev.image_pixels
-            seen = any(
-                c == ref and ev.pixels[i] >= min_px and int(ev.iids[i]) != iid
-                for i, c in enumerate(ev.categories())
-            )
-            if not seen:
-                py = self.config.verifier.relation_unseen_yes
-                yes = bool(u < py)
-                return yes, py if yes else 1.0 - py
         p_right = self._p_right(attribute.kind, q)
         right = bool(u < p_right)
         return (truth if right else not truth), p_right
+
+    # -- relations ------------------------------------------------------------------------
+    def anchors_in_view(self, ev: ViewEvidence, iid: int, anchor: Anchor) -> list[int]:
+        """Positions in ``ev`` of the objects in view (pixels ≥ the detector's minimum) that
+        could be ``anchor``: a category the anchor's text covers, its attributes holding."""
+        pm = prompt_matcher(self.config.detector.phrase_similarity)
+        prompt = pm.resolve(anchor.category, anchor.vocabulary_matches or None)
+        min_px = self.config.detector.min_pixel_fraction * ev.image_pixels
+        attrs = [a for a in anchor.attributes if a.kind != "relation"]
+        out: list[int] = []
+        for i in range(ev.iids.size):
+            other = int(ev.iids[i])
+            if other == iid or ev.pixels[i] < min_px:
+                continue
+            if not isinstance(ev.world.objects.get(other), HouseObject):
+                continue  # doors are not object anchors
+            if not pm.covers(prompt, ev.category(i)):
+                continue
+            if all(self.attribute_truth(ev, other, a) for a in attrs):
+                out.append(i)
+        return out
+
+    def relation_truth(
+        self, ev: ViewEvidence, iid: int, relation: Relation
+    ) -> tuple[bool, float] | None:
+        """Whether ``relation`` holds of the instance towards anchors *in view* (by
+        :func:`~sapnav_bt.sim.relations.relation_holds`) and the best anchor view quality;
+        ``None`` when some anchor has no candidate in view (or the relation is not between
+        objects, which the simulated world does not model)."""
+        target = ev.world.objects.get(iid)
+        if not isinstance(target, HouseObject) or not is_object_relation(relation.relation):
+            return None
+        slots = [self.anchors_in_view(ev, iid, a) for a in relation.anchors]
+        if any(not s for s in slots):
+            return None
+        objs = ev.world.objects
+        combos: list[tuple[int, ...]]
+        if len(slots) == 1:
+            combos = [(i,) for i in slots[0]]
+        else:
+            combos = [(i, j) for i in slots[0] for j in slots[1] if i != j]
+            if not combos:
+                return None
+        truth = any(
+            relation_holds(relation.relation, target, [objs[int(ev.iids[i])] for i in c])
+            for c in combos
+        )
+        params = self.config.sufficiency
+        q_anchor = max(min(0.5 * sum(view_quality(ev, i, params)) for i in c) for c in combos)
+        return truth, q_anchor
+
+    def _relation(
+        self, ev: ViewEvidence, iid: int, relation: Relation, q: float, u: float
+    ) -> tuple[bool, float]:
+        got = self.relation_truth(ev, iid, relation)
+        if got is None:  # the anchor is not in view: a guess, biased to "no"
+            py = self.config.verifier.relation_unseen_yes
+            yes = bool(u < py)
+            return yes, py if yes else 1.0 - py
+        truth, q_anchor = got
+        p_right = self._p_right("relation", 0.5 * (q + q_anchor))
+        right = bool(u < p_right)
+        return (truth if right else not truth), p_right
+
+
+def flat_relation(attribute: AttributeSpec) -> Relation | None:
+    """The structured relation a flat ``relation`` attribute names ("near" when it names
+    none), or ``None`` for an unknown relation word."""
+    kind = (attribute.relation or "near").strip().lower().replace(" ", "_")
+    if kind not in RELATION_KINDS or kind == "between":
+        return None
+    return Relation(relation=kind, anchors=(Anchor(category=attribute.value),))
+
+
+def relation_spec(relation: Relation) -> AttributeSpec:
+    """The flat attribute a relation verdict is reported under (its phrase as ``text``)."""
+    a = relation.anchors[0]
+    value = a.vocabulary_matches[0] if a.vocabulary_matches else a.category
+    return AttributeSpec(
+        kind="relation", value=value, relation=relation.relation, text=relation.phrase()
+    )
