@@ -25,6 +25,17 @@ from .answers import (
 )
 
 
+def relation_attribute(relation: Relation) -> AttributeSpec:
+    """The flat attribute a relation's verdict is reported under (an ``AttributeVerdict`` in
+    ``Verification.attributes``): kind ``relation``, the first anchor's category (or first
+    vocabulary match) as value, the relation kind, and the relation's phrase as ``text``."""
+    a = relation.anchors[0]
+    value = a.vocabulary_matches[0] if a.vocabulary_matches else a.category
+    return AttributeSpec(
+        kind="relation", value=value, relation=relation.relation, text=relation.phrase()
+    )
+
+
 @runtime_checkable
 class Detector(Protocol):
     """Open-vocabulary detection: text queries → boxes (+ masks) with scores."""

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from sapnav_bt.core.errors import InputError, ModelServerError, UnknownCategoryError
-from sapnav_bt.core.types import AttributeSpec, Granularity, Observation, Pose
+from sapnav_bt.core.types import Anchor, AttributeSpec, Granularity, Observation, Pose, Relation
 from sapnav_bt.perception.answers import CallStats, Detection
 from sapnav_bt.perception.openai import (
     ChatClient,
@@ -147,6 +147,46 @@ def test_verify_checks_each_attribute_after_the_category(fake_server: Any, vlm: 
     assert out.attributes[1].attribute == attrs[1]
     assert "near the bed" in _user_text(fake_server.requests[2])
     assert stats.get("verify").prompt_tokens == 300
+
+
+def test_verify_asks_the_relations_in_one_question(fake_server: Any, vlm: OpenAIVLM) -> None:
+    on_ns = Relation(relation="on", anchors=(Anchor(category="nightstand"),))
+    left_bed = Relation(
+        relation="left_of",
+        anchors=(
+            Anchor(category="bed", attributes=(AttributeSpec(kind="colour", value="white"),)),
+        ),
+    )
+    attrs = (
+        AttributeSpec(kind="colour", value="red"),
+        AttributeSpec(kind="relation", value="nightstand", relation="on"),  # the mirror
+        AttributeSpec(kind="relation", value="bed", relation="left_of"),
+    )
+    fake_server.answer({"match": True, "confidence": 0.8}, expect_schema="verify_category")
+    fake_server.answer({"holds": True, "confidence": 0.7}, expect_schema="verify_attribute")
+    fake_server.answer(
+        {"verdicts": [{"holds": True, "confidence": 0.9}, {"holds": False, "confidence": 0.6}]},
+        expect_schema="verify_relations",
+        expect_images=2,
+    )
+    out = vlm.verify(_obs(), _det(), "lamp", attrs, relations=(on_ns, left_bed))
+    assert len(fake_server.requests) == 3  # the flat mirrors are not asked again
+    text = _user_text(fake_server.requests[2])
+    assert "Is this the lamp, on the nightstand, to the left of the white bed?" in text
+    assert "1. on the nightstand" in text and "2. to the left of the white bed" in text
+    assert [a.holds for a in out.attributes] == [True, True, False]
+    assert out.attributes[2].attribute.relation == "left_of"
+    assert out.attributes[2].attribute.text == "to the left of the white bed"
+    assert out.category_match and not out.accepted
+
+
+def test_verify_relations_reasks_on_a_wrong_verdict_count(fake_server: Any, vlm: OpenAIVLM) -> None:
+    near = Relation(relation="near", anchors=(Anchor(category="bed"),))
+    fake_server.answer({"match": True, "confidence": 0.8})
+    fake_server.answer({"verdicts": []})  # off-schema: no verdict
+    fake_server.answer({"verdicts": [{"holds": True, "confidence": 0.9}]})
+    out = vlm.verify(_obs(), _det(), "chair", (), relations=(near,))
+    assert out.accepted and len(fake_server.requests) == 3
 
 
 def test_verify_skips_attributes_when_category_rejected(fake_server: Any, vlm: OpenAIVLM) -> None:

@@ -27,7 +27,6 @@ from sapnav_bt.core.types import (
     Relation,
 )
 from sapnav_bt.core.vocabulary import Vocabulary
-from sapnav_bt.perception.answers import Detection
 from sapnav_bt.perception.sim import SimDetector, SimPerceptionConfig, SimTargetVerifier
 from sapnav_bt.perception.sim.vlm import view_quality
 from sapnav_bt.sim.env import SimPrivileged

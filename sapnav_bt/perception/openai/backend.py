@@ -43,6 +43,7 @@ from ..answers import (
     Verification,
 )
 from ..parser import RuleBasedParser
+from ..protocols import relation_attribute
 from .breaker import BreakerPool
 from .client import AnswerRejectedError, ChatClient, OpenAIConfig, Usage
 from .images import crop_candidate, encode_image, highlight_candidate, stitch_views
@@ -98,6 +99,25 @@ def room_schema(room_types: Sequence[str]) -> dict[str, Any]:
 
 MATCH_SCHEMA = _object({"match": {"type": "boolean"}, "confidence": _CONFIDENCE})
 HOLDS_SCHEMA = _object({"holds": {"type": "boolean"}, "confidence": _CONFIDENCE})
+
+
+def relations_schema(n: int) -> dict[str, Any]:
+    """``{verdicts: [{holds, confidence}] × n}``: one verdict per numbered relation."""
+    return _object(
+        {"verdicts": {"type": "array", "items": HOLDS_SCHEMA, "minItems": n, "maxItems": n}}
+    )
+
+
+def relations_prompt(category: str, relations: Sequence[Relation]) -> str:
+    """The relation question: the whole description ("Is this the lamp on the nightstand,
+    to the left of the bed?") and the relations numbered for per-relation verdicts."""
+    description = ", ".join([f"the {category}", *(r.phrase() for r in relations)])
+    numbered = "\n".join(f"{i}. {r.phrase()}" for i, r in enumerate(relations, 1))
+    return load_prompt("verify_relations").format(
+        category=category, description=description, relations=numbered
+    )
+
+
 SUFFICIENCY_SCHEMA = _object({"visibility": _SCORE, "perspective": _SCORE})
 
 
@@ -146,6 +166,10 @@ class _MatchReply(_Reply):
 class _HoldsReply(_Reply):
     holds: bool
     confidence: float = Field(ge=0.0, le=1.0)
+
+
+class _RelationsReply(_Reply):
+    verdicts: tuple[_HoldsReply, ...]
 
 
 class _AttributeReply(_Reply):
@@ -368,8 +392,14 @@ class OpenAIVLM:
         candidate: Detection,
         category: str,
         attributes: Sequence[AttributeSpec] = (),
+        relations: Sequence[Relation] = (),
     ) -> Verification:
-        """Category check, then one check per attribute (skipped if the category fails)."""
+        """Category check, then one check per attribute, then one question for all the
+        structured relations with a verdict per relation (all skipped if the category fails).
+
+        With ``relations`` the flat ``relation`` attributes are their mirror and are not asked
+        again; each relation's verdict is reported as an ``AttributeVerdict`` whose attribute
+        is the relation's flat form with its phrase as ``text``."""
         if not category.strip():
             raise InputError("empty category", field="category")
         images = self._candidate_images(observation, candidate)
@@ -385,7 +415,10 @@ class OpenAIVLM:
         if not cat.match:
             return Verification(category_match=False, confidence=cat.confidence)
         verdicts: list[AttributeVerdict] = []
+        rels = tuple(relations)
         for attr in attributes:
+            if rels and attr.kind == "relation":
+                continue
             text = load_prompt("verify_attribute").format(
                 category=category, kind=attr.kind, attribute=attr.phrase()
             )
@@ -400,6 +433,31 @@ class OpenAIVLM:
             verdicts.append(
                 AttributeVerdict(attribute=attr, holds=held.holds, confidence=held.confidence)
             )
+        if rels:
+            schema = relations_schema(len(rels))
+
+            def check(data: dict[str, Any]) -> _RelationsReply:
+                reply = _RelationsReply.model_validate(data)
+                if len(reply.verdicts) != len(rels):
+                    raise AnswerRejectedError(
+                        f"{len(reply.verdicts)} relation verdicts for {len(rels)} relations"
+                    )
+                return reply
+
+            data, _ = self.client.complete_json(
+                "verify",
+                self._messages(relations_prompt(category, rels), images, schema),
+                schema,
+                "verify_relations",
+                validate=check,
+            )
+            reply = check(data)
+            for r, v in zip(rels, reply.verdicts, strict=True):
+                verdicts.append(
+                    AttributeVerdict(
+                        attribute=relation_attribute(r), holds=v.holds, confidence=v.confidence
+                    )
+                )
         return Verification(
             category_match=True, confidence=cat.confidence, attributes=tuple(verdicts)
         )

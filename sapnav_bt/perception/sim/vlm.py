@@ -40,6 +40,7 @@ from ..answers import (
     Sufficiency,
     Verification,
 )
+from ..protocols import relation_attribute
 from .config import SimPerceptionConfig, SufficiencyParams, falloff, lerp, rise
 from .evidence import EvidenceCache, ViewEvidence, answer_rng, require_privileged
 from .prompts import goal_hints, normalise_prompt, prompt_matcher
@@ -446,7 +447,7 @@ class SimTargetVerifier:
         if pos is None:
             cat_ok = bool(u[0] < p.no_object_accept)
             unseen = [(a, float(u[2 + 2 * k])) for k, a in judged] + [
-                (relation_spec(r), float(u_rel[j])) for j, r in enumerate(relations)
+                (relation_attribute(r), float(u_rel[j])) for j, r in enumerate(relations)
             ]
             verdicts = tuple(
                 AttributeVerdict(attribute=a, holds=bool(x < p.relation_unseen_yes), confidence=0.5)
@@ -489,7 +490,7 @@ class SimTargetVerifier:
             holds, conf_r = self._relation(ev, iid, r, q, float(u_rel[j]))
             conf_r = float(np.clip(conf_r + jitter_rel[j], 0.0, 1.0))
             verdicts_l.append(
-                AttributeVerdict(attribute=relation_spec(r), holds=holds, confidence=conf_r)
+                AttributeVerdict(attribute=relation_attribute(r), holds=holds, confidence=conf_r)
             )
         return Verification(category_match=cat_ok, confidence=conf, attributes=tuple(verdicts_l))
 
@@ -578,12 +579,3 @@ def flat_relation(attribute: AttributeSpec) -> Relation | None:
     if kind not in RELATION_KINDS or kind == "between":
         return None
     return Relation(relation=kind, anchors=(Anchor(category=attribute.value),))
-
-
-def relation_spec(relation: Relation) -> AttributeSpec:
-    """The flat attribute a relation verdict is reported under (its phrase as ``text``)."""
-    a = relation.anchors[0]
-    value = a.vocabulary_matches[0] if a.vocabulary_matches else a.category
-    return AttributeSpec(
-        kind="relation", value=value, relation=relation.relation, text=relation.phrase()
-    )
