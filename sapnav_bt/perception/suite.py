@@ -184,11 +184,12 @@ class PerceptionSuite:
         key = (view_key(observation), *detection_key(candidate), category, attrs, rels)
         verifier: Any = self.verifier
         if rels:
-            return self._call(
+            answer: Verification = self._call(
                 "verify",
                 key,
                 lambda: verifier.verify(observation, candidate, category, attrs, relations=rels),
             )
+            return answer
         return self._call(
             "verify", key, lambda: self.verifier.verify(observation, candidate, category, attrs)
         )

@@ -219,7 +219,7 @@ def test_verifier_accepts_what_a_prompt_covers(lounge: World, table_vocabulary: 
 
 
 def rel(kind: str, *anchors: str, **attrs: str) -> Relation:
-    specs = tuple(AttributeSpec(kind=k, value=v) for k, v in attrs.items())  # type: ignore[arg-type]
+    specs = tuple(AttributeSpec(kind=k, value=v) for k, v in attrs.items())
     return Relation(
         relation=kind, anchors=tuple(Anchor(category=a, attributes=specs) for a in anchors)
     )
