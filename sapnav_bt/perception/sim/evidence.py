@@ -174,6 +174,11 @@ class WorldIndex:
     group_cells: F64
     n_types: int
     room_of: I64
+    relation_memo: dict[tuple[str, int, tuple[int, ...]], bool] = field(
+        default_factory=dict, compare=False, repr=False
+    )
+    """Ground-truth relations already computed in this house, by (kind, target, anchors):
+    the geometry is static, and ``relation_holds`` costs about a millisecond."""
 
     @classmethod
     def build(cls, raster: WorldRaster) -> WorldIndex:

@@ -550,10 +550,17 @@ class SimTargetVerifier:
             combos = [(i, j) for i in slots[0] for j in slots[1] if i != j]
             if not combos:
                 return None
-        truth = any(
-            relation_holds(relation.relation, target, [objs[int(ev.iids[i])] for i in c])
-            for c in combos
-        )
+        memo = ev.world.relation_memo
+        truth = False
+        for c in combos:
+            key = (relation.relation, iid, tuple(int(ev.iids[i]) for i in c))
+            hit = memo.get(key)
+            if hit is None:
+                hit = relation_holds(relation.relation, target, [objs[k] for k in key[2]])
+                memo[key] = hit
+            if hit:
+                truth = True
+                break
         params = self.config.sufficiency
         q_anchor = max(min(0.5 * sum(view_quality(ev, i, params)) for i in c) for c in combos)
         return truth, q_anchor
