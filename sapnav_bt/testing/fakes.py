@@ -638,8 +638,9 @@ class FakePerception:
         relations: Sequence[Relation] = (),
     ) -> Verification:
         """The next scripted verification (``default_verification`` once it is empty);
-        ``relations`` are accepted (the real port takes them) but not scripted."""
-        self._ask("verify", [observation], candidate, category, tuple(attributes))
+        ``relations`` are recorded as a further argument when given (not scripted)."""
+        rels = (tuple(relations),) if relations else ()
+        self._ask("verify", [observation], candidate, category, tuple(attributes), *rels)
         if not self.verifications and self.default_verification is not None:
             return VerifyAnswer(self.default_verification).answer(attributes)
         out = _take(self.verifications, "verify")

@@ -104,6 +104,22 @@ def test_perceive_adds_qssr_detection_queries() -> None:
     assert [r.args for r in detect] == [(("sofa",),)]
 
 
+def test_perceive_asks_the_detector_for_an_out_of_vocabulary_phrase() -> None:
+    """A goal outside the vocabulary is detected by its phrase (the text prompt), and the
+    detections labelled with it reach the object map."""
+    goal = Goal(
+        granularity=Granularity.SCENE, category="bath vanity", vocabulary_matches=("cabinet",)
+    )
+    det = box_detection("bath vanity", (10, 10, 50, 50))
+    world = FakeWorld()
+    perception = FakePerception(detections=[[det]])
+    with _h(Perceive(), world, perception=perception, goal=goal) as h:
+        assert h.tick() == Status.SUCCESS
+    detect = [r for r in perception.requests if r.query == "detect"]
+    assert [r.args for r in detect] == [(("bath vanity",),)]
+    assert [[d.label for d in dets] for dets in world.detection_calls] == [["bath vanity"]]
+
+
 def test_goal_text_per_granularity() -> None:
     assert goal_text(Goal(granularity=Granularity.ROOM, category="lamp", room_type="bedroom")) == (
         "lamp in the bedroom"

@@ -25,6 +25,7 @@ from sapnav_bt.behaviours.qssr_leaves import GoToCandidateRoom, RoomSnapshot, Sp
 from sapnav_bt.core import Action, AttributeSpec, Goal, Granularity, ModelServerError, PlanningError
 from sapnav_bt.core.config import SapNavConfig
 from sapnav_bt.core.errors import PerceptionError
+from sapnav_bt.core.types import Anchor, Relation
 from sapnav_bt.qssr.query import QueryVerdict
 from sapnav_bt.testing import (
     FakeAVV,
@@ -322,6 +323,20 @@ def test_verify_rejects_a_failed_attribute() -> None:
         assert h.tick() == Status.FAILURE
         assert h.get("rejection") == "verification: not red"
         assert p.requests[0].args[1:] == (RED_GOAL.category, RED_GOAL.attributes)
+
+
+def test_verify_passes_the_goal_relations() -> None:
+    on = Relation(relation="on", anchors=(Anchor(category="nightstand"),))
+    goal = Goal(
+        granularity=Granularity.INSTANCE,
+        category="lamp",
+        attributes=(AttributeSpec(kind="relation", value="nightstand", relation="on"),),
+        relations=(on,),
+    )
+    p = FakePerception(verifications=[True])
+    with _verify(p, goal=goal) as h:
+        assert h.tick() == Status.SUCCESS
+    assert p.requests[0].args[1:] == ("lamp", goal.attributes, (on,))
 
 
 def test_verify_rejects_on_a_model_error() -> None:
