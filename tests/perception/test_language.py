@@ -525,9 +525,9 @@ def test_the_dev_suite_itself_parses_exactly_as_before() -> None:
             _same_for_the_agent(legacy.parse(e.instruction), P.parse(e.instruction))
 
 
-def test_out_of_vocabulary_target_in_the_simulator_is_a_clear_error() -> None:
-    """The simulated detector knows only the vocabulary: an episode whose instruction names an
-    object outside it ends as an ``error`` result that says so (no crash, no traceback)."""
+def test_out_of_vocabulary_target_in_the_simulator_is_a_text_prompt() -> None:
+    """The simulated detector takes text prompts (issue 14): an episode whose instruction names
+    an object outside the vocabulary runs (the phrase is the detector's prompt), no error."""
     from sapnav_bt.core.config import SapNavConfig
     from sapnav_bt.eval.runner import run_episode
     from sapnav_bt.perception.sim.factory import make_sim_suite
@@ -550,8 +550,7 @@ def test_out_of_vocabulary_target_in_the_simulator_is_a_clear_error() -> None:
     )
     ep = ep.model_copy(update={"instruction": "Find the bath vanity", "max_steps": 5})
     r = run_episode(env, agent, ep)
-    assert r.failure_cause == "error"
-    assert r.error is not None and "unknown category 'bath vanity'" in r.error
+    assert r.failure_cause != "error" and r.error is None, r.error
 
 
 @pytest.mark.parametrize("description", ["concise", "detailed"])
