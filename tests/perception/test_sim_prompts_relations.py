@@ -27,7 +27,12 @@ from sapnav_bt.core.types import (
     Relation,
 )
 from sapnav_bt.core.vocabulary import Vocabulary
-from sapnav_bt.perception.sim import SimDetector, SimPerceptionConfig, SimTargetVerifier
+from sapnav_bt.perception.sim import (
+    SimDetector,
+    SimImageTextScorer,
+    SimPerceptionConfig,
+    SimTargetVerifier,
+)
 from sapnav_bt.perception.sim.vlm import view_quality
 from sapnav_bt.sim.env import SimPrivileged
 from sapnav_bt.sim.house import Area, House, Room
@@ -365,3 +370,29 @@ def test_hall_cup_on_table_holds(tmp_path: object) -> None:
     cup = _mask_detection(o, hall.iid("cup"))
     assert perfect.verify(o, cup, "cup", (), [rel("on", "coffee table")]).accepted
     assert not perfect.verify(o, cup, "cup", (), [rel("under", "coffee table")]).accepted
+
+
+def test_image_text_scores_the_target_text_with_the_same_similarity(
+    lounge: World, table_vocabulary: Vocabulary
+) -> None:
+    its = SimImageTextScorer()
+    desk_view = facing(4.0, 4.5, 6.0, 3.6)
+    o = observe(lounge, desk_view, SOFA_GOAL)
+    visible = set(np.unique(o.privileged.instance).tolist())
+    assert lounge.iid("desk") in visible and lounge.iid("table") not in visible
+    desk = its.clean_score(o, "Seems like there is a desk ahead.")
+    table = its.clean_score(o, "Seems like there is a table ahead.")
+    bed = its.clean_score(o, "Seems like there is a toilet ahead.")
+    assert desk > table > bed  # "table" on a desk: weaker than "desk", far above unrelated
+
+
+def test_image_text_reads_an_out_of_vocabulary_goal_phrase(lounge: World) -> None:
+    its = SimImageTextScorer()
+    goal = Goal(
+        granularity=Granularity.SCENE, category="loveseat thing", vocabulary_matches=("sofa",)
+    )
+    o = observe(lounge, VIEW, goal)
+    phrase = its.clean_score(o, "Seems like there is a loveseat thing ahead.")
+    other = its.clean_score(o, "Seems like there is a flibbert ahead.")
+    sofa = its.clean_score(o, "Seems like there is a sofa ahead.")
+    assert sofa >= phrase > other + 0.2

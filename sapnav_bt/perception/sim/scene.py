@@ -21,8 +21,9 @@ from ...core.types import Observation
 from ...core.vocabulary import load_vocabulary
 from ..answers import SceneLogits
 from .config import SimPerceptionConfig, falloff, rise
-from .evidence import EvidenceCache, answer_rng, load_room_evidence
-from .vlm import find_category, find_room_type
+from .evidence import EvidenceCache, answer_rng, load_room_evidence, require_privileged
+from .prompts import Prompt, PromptMatcher, goal_hints, prompt_matcher
+from .vlm import _words, find_category, find_room_type
 
 if TYPE_CHECKING:
     from ...sim.render import FrameStats
@@ -121,6 +122,21 @@ class SimImageTextScorer:
         self.config = config or SimPerceptionConfig()
         self.cache = cache or EvidenceCache(self.config.evidence)
 
+    @staticmethod
+    def _prompt(
+        pm: PromptMatcher, observation: Observation, text: str, hit: tuple[str, int, int] | None
+    ) -> Prompt | None:
+        """The target of ``text`` as a prompt: the vocabulary category it names, else an
+        out-of-vocabulary phrase of the episode's goal that it contains (the simulator's own
+        mapping of that phrase), else ``None``."""
+        if hit is not None:
+            return pm.resolve(hit[0])
+        words = f" {' '.join(_words(text))} "
+        for phrase, matches in goal_hints(require_privileged(observation).episode.goal).items():
+            if f" {' '.join(_words(phrase))} " in words:
+                return pm.resolve(phrase, matches)
+        return None
+
     def clean_score(self, observation: Observation, text: str) -> float:
         """The noise-free score."""
         p = self.config.image_text
@@ -132,20 +148,29 @@ class SimImageTextScorer:
         min_px = p.min_pixel_fraction * ev.image_pixels
         ok = ev.pixels >= min_px
         target_e = 0.0
-        if hit is not None:
-            same = world.cat_index[ev.iids] == world.categories.index(hit[0])
-            for i in np.flatnonzero(ok & same).tolist():
-                if ev.category(i) == hit[0]:
-                    e = falloff(float(ev.distance[i]), p.dist_mid, p.dist_scale) * rise(
-                        float(ev.visible_fraction[i]), p.vis_mid, p.vis_scale
-                    )
-                    target_e = max(target_e, e)
+        pm = prompt_matcher(self.config.detector.phrase_similarity)
+        prompt = self._prompt(pm, observation, text, hit)
+        if prompt is not None:
+            # the target text matches objects with the same graded similarity as the detector
+            graded = self.config.detector.graded
+            for i in np.flatnonzero(ok).tolist():
+                cat = ev.category(i)
+                sim = pm.similarity(prompt, cat) if graded else float(pm.covers(prompt, cat))
+                if sim <= 0.0:
+                    continue
+                e = falloff(float(ev.distance[i]), p.dist_mid, p.dist_scale) * rise(
+                    float(ev.visible_fraction[i]), p.vis_mid, p.vis_scale
+                )
+                target_e = max(target_e, sim * e)
         s_target = p.target_base + p.target_gain * target_e if target_e > 0 else 0.0
         # context: what the visible objects say about the room, weighted by where the target
         # occurs, plus whether the floor in view has the text's room type
         cooc = 0.0
-        if hit is not None:
-            occ = load_room_evidence().occurrence[world.categories.index(hit[0])]
+        where = (
+            hit[0] if hit is not None else prompt.matches[0] if prompt and prompt.matches else None
+        )
+        if where is not None:
+            occ = load_room_evidence().occurrence[world.categories.index(where)]
             vis_ids = ev.iids[ok]
             if vis_ids.size:
                 ctx = ev.visible_fraction[ok] @ world.indicative[vis_ids]
