@@ -306,8 +306,12 @@ def test_relation_anchor_out_of_view_gives_the_unseen_answer(lounge: World) -> N
 
 def test_relation_accuracy_rises_with_view_quality(lounge: World) -> None:
     """The coffee table judged "near" (true) and "left of" (false) the sofa from views at many
-    distances and angles: right answers are more frequent at good views."""
-    ver = SimTargetVerifier()
+    distances and angles: right answers are more frequent at good views. The relation curve is
+    widened to 0.5–1.0 (from the realistic 0.6–0.92) so that the rise, 0.5 × the spread of
+    view quality between the bins (≈ 0.25 here), stands far above the sampling error."""
+    base = SimPerceptionConfig().model_dump()
+    base["verifier"]["relation"] = {"p_min": 0.5, "p_max": 1.0}
+    ver = SimTargetVerifier(SimPerceptionConfig.from_dict(base))
     suff = ver.config.sufficiency
     near, left = rel("near", "sofa"), rel("left_of", "sofa")
     results: list[tuple[float, bool]] = []
@@ -327,7 +331,7 @@ def test_relation_accuracy_rises_with_view_quality(lounge: World) -> None:
             pt, ps = ev.position(lounge.iid("table")), ev.position(lounge.iid("sofa"))
             assert pt is not None and ps is not None
             q = 0.25 * (sum(view_quality(ev, pt, suff)) + sum(view_quality(ev, ps, suff)))
-            for k in range(40):
+            for k in range(60):
                 o = observe(lounge, pose, SOFA_GOAL, seed=7, step=k)
                 v = ver.verify(o, table, "coffee table", (), [near, left])
                 results.append((q, v.attributes[0].holds is True))
@@ -336,8 +340,9 @@ def test_relation_accuracy_rises_with_view_quality(lounge: World) -> None:
     ok = np.array([r[1] for r in results])
     lo, hi = qs <= np.quantile(qs, 0.33), qs >= np.quantile(qs, 0.67)
     assert lo.sum() >= 200 and hi.sum() >= 200
-    assert ok[hi].mean() > ok[lo].mean() + 0.05
-    assert ok.mean() > 0.6
+    assert qs[hi].mean() > qs[lo].mean() + 0.15
+    assert ok[hi].mean() > ok[lo].mean() + 0.06
+    assert ok.mean() > 0.7
 
 
 def test_structured_relations_replace_their_flat_mirror(lounge: World) -> None:
