@@ -3,12 +3,29 @@
 Instructions follow LangMap's templates (scene "Find the {category}", room "Find the
 {category} in the {room}", region "Find the {category} in the {room} that has {description}",
 instance "Find the {description}").  Every description is built from the house's own contents
-and is true of exactly the episode's targets:
+and is true of exactly the episode's targets under the ground truth below:
 
 * room level: the category also exists in rooms of other types;
 * region level: the described room has a sibling of the same type that also holds the
-  category, and the description names something only the described room has;
-* instance level: several instances of the category exist and exactly one matches.
+  category, and the description ("a red armchair", "a lamp beside the bed") is true of exactly
+  one room of that type;
+* instance level: several objects of the category exist (counting every category it covers)
+  and the description — attributes, a relation to a nearby anchor ("the black cabinet at the
+  foot of the bed", "the cup on the white dresser"), or both — is true of exactly one.
+
+The generator checks both, and (given the rule parser) that the instruction it writes parses
+back to a goal with the same structured meaning; a description the parser would misread is
+not emitted.
+
+**Ground truth** (:class:`GroundTruth`): a goal's category accepts an object whose category
+it covers in the vocabulary hierarchy (``Vocabulary.covers``; a category outside the
+vocabulary accepts what its ``vocabulary_matches`` cover); attributes compare with the
+object's own; each structured relation (``Goal.relations``) must hold
+(:func:`sapnav_bt.sim.relations.relation_holds`) towards an anchor in the same room whose
+category the anchor's covers and whose attributes hold.  A goal's flat ``relation``
+attributes are the mirror of its relations and are judged by them; a goal with flat relation
+attributes and no structured relations (episode files written before relations existed) reads
+"near" as it always did — centre distance within :data:`RELATION_RADIUS`, any room.
 
 View points are positions on a 0.25 m lattice (as HM3D-OVON's) that are navigable, within
 1.0 m of a target's footprint and see it at camera height.  Start poses lie 1–30 m geodesic
@@ -20,8 +37,9 @@ from __future__ import annotations
 import json
 import logging
 import math
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from itertools import combinations
 from pathlib import Path
 from typing import Any
 
@@ -29,24 +47,47 @@ import numpy as np
 import numpy.typing as npt
 
 from ..core.config import SapNavConfig
-from ..core.errors import EpisodeFileError
+from ..core.errors import EpisodeFileError, UnknownCategoryError
 from ..core.records import (
     confine_house_paths,
     read_records,
     relative_house_paths,
     validate_records,
 )
-from ..core.types import AttributeSpec, Episode, Goal, Granularity, HouseRef, Pose
+from ..core.types import (
+    Anchor,
+    AttributeSpec,
+    Episode,
+    Goal,
+    Granularity,
+    HouseRef,
+    Pose,
+    Relation,
+)
+from ..core.vocabulary import Vocabulary, load_vocabulary
 from .house import House, HouseObject
 from .navgrid import NavGrid
 from .raster import WorldRaster, rasterize_cached
+from .relations import relation_holds
 
 log = logging.getLogger(__name__)
 
 ATTRIBUTE_KINDS = ("colour", "material", "size", "shape")
-RELATION_RADIUS = 1.5  # m: how close a reference object must be for "near the X"
+RELATION_RADIUS = 1.5
+"""m: centre distance of the first generator's "near the X" — kept only for goals written
+before structured relations existed (a flat ``near`` attribute and no ``Goal.relations``)."""
 VIEW_POINT_SPACING = 0.25  # m, as HM3D-OVON's view point grid
 VIEW_POINT_RADIUS = 1.0  # m from the footprint
+
+GoalParser = Callable[[str], Goal]
+"""An instruction parser (``RuleBasedParser().parse``): the simulator may not import the
+perception package, so the callers that have one pass it in."""
+
+FLAT_NEAR_PHRASES = frozenset({"near", "next to", "beside", "by", "close to", "near to"})
+"""Relation phrases whose flat mirror attribute the rule parser writes as ``near`` whatever
+their structured kind (``perception.lexicon.LEGACY_NEAR``; a test checks they agree)."""
+
+_ORDER = {"size": 0, "shape": 1, "colour": 2, "material": 3}  # English adjective order
 
 
 # -- matching: which objects satisfy a goal (ground truth) ---------------------------------
@@ -62,62 +103,253 @@ def object_room_type(house: House, obj: HouseObject) -> str:
 
 
 def _near(a: HouseObject, b: HouseObject, radius: float = RELATION_RADIUS) -> bool:
+    """The first generator's "near": centre distance (legacy goals only, see module doc)."""
     return a.id != b.id and math.hypot(a.x - b.x, a.y - b.y) <= radius
 
 
+def _mirrors(attr: AttributeSpec, relations: Sequence[Relation]) -> bool:
+    """Whether a flat relation attribute is the mirror of one of ``relations``: same anchor
+    category (or its first vocabulary match) and the same kind, or ``near`` as the parser
+    writes for "next to" / "beside" / "by" (a relation those phrases state implies "near")."""
+    for rel in relations:
+        if attr.relation != rel.relation and attr.relation not in (None, "near"):
+            continue
+        for a in rel.anchors:
+            if attr.value in (a.category, *a.vocabulary_matches):
+                return True
+    return False
+
+
+class GroundTruth:
+    """What satisfies goals and region descriptions in one house (answers memoised).
+
+    One instance per house: the episode generator asks it thousands of questions, and each
+    relation between two objects is computed once.
+    """
+
+    def __init__(self, house: House, vocabulary: Vocabulary | None = None) -> None:
+        self.house = house
+        self.vocabulary = vocabulary or load_vocabulary()
+        self._covers: dict[tuple[str, tuple[str, ...]], frozenset[str]] = {}
+        self._relations: dict[tuple[str, str, tuple[str, ...]], bool] = {}
+        self._by_room: dict[str, list[HouseObject]] = {}
+        self._area_type: dict[str, str] = {}
+        for o in house.objects:
+            self._by_room.setdefault(o.room, []).append(o)
+
+    def room_type_of(self, obj: HouseObject) -> str:
+        """The functional room type ``obj`` stands in (memoised :func:`object_room_type`)."""
+        hit = self._area_type.get(obj.id)
+        if hit is None:
+            hit = self._area_type[obj.id] = object_room_type(self.house, obj)
+        return hit
+
+    # -- categories and attributes ------------------------------------------------------
+    def covered(self, category: str, matches: Sequence[str] = ()) -> frozenset[str]:
+        """The object categories a request for ``category`` accepts: those it covers, or, for
+        a phrase outside the vocabulary, those its ``matches`` cover (none without any)."""
+        key = (category, tuple(matches))
+        hit = self._covers.get(key)
+        if hit is not None:
+            return hit
+        voc = self.vocabulary
+        present = {o.category for o in self.house.objects}
+        heads = [category] if voc.is_category(category) else [m for m in matches]
+        out: set[str] = set()
+        for h in heads:
+            try:
+                out |= {c for c in present if voc.covers(h, c)}
+            except UnknownCategoryError:
+                continue
+        frozen = frozenset(out)
+        self._covers[key] = frozen
+        return frozen
+
+    def objects_covered(self, category: str, matches: Sequence[str] = ()) -> list[HouseObject]:
+        """Every object whose category ``category`` (or its matches) covers."""
+        cats = self.covered(category, matches)
+        return [o for o in self.house.objects if o.category in cats]
+
+    def room_objects(self, room_id: str) -> list[HouseObject]:
+        """The objects of one room."""
+        return self._by_room.get(room_id, [])
+
+    @staticmethod
+    def own_attribute(obj: HouseObject, attr: AttributeSpec) -> bool:
+        """A non-relation attribute: compared with the object's own (kinds the world does not
+        model — pattern, state, … — never hold)."""
+        held = obj.attributes.get(attr.kind)
+        return held is not None and held == attr.value
+
+    # -- relations ----------------------------------------------------------------------
+    def holds(self, kind: str, target: HouseObject, anchors: Sequence[HouseObject]) -> bool:
+        """:func:`~sapnav_bt.sim.relations.relation_holds`, memoised per object ids."""
+        key = (kind, target.id, tuple(a.id for a in anchors))
+        hit = self._relations.get(key)
+        if hit is None:
+            hit = relation_holds(kind, target, anchors)
+            self._relations[key] = hit
+        return hit
+
+    def anchor_fits(self, anchor: Anchor, obj: HouseObject) -> bool:
+        """Whether ``obj`` is what ``anchor`` names: a covered category, its attributes hold."""
+        if obj.category not in self.covered(anchor.category, anchor.vocabulary_matches):
+            return False
+        return all(self.attribute(obj, a, legacy=False) for a in anchor.attributes)
+
+    def anchors_for(self, anchor: Anchor, room_id: str) -> list[HouseObject]:
+        """The objects of a room that ``anchor`` names."""
+        return [o for o in self.room_objects(room_id) if self.anchor_fits(anchor, o)]
+
+    def relation_true(self, relation: Relation, obj: HouseObject) -> bool:
+        """Whether ``obj`` stands in ``relation`` to objects of its own room that its anchors
+        name (two different ones for ``between``)."""
+        if relation.relation == "between":
+            a0, a1 = relation.anchors
+            firsts = self.anchors_for(a0, obj.room)
+            seconds = self.anchors_for(a1, obj.room)
+            return any(
+                self.holds("between", obj, [a, b])
+                for a in firsts
+                for b in seconds
+                if a.id != b.id and a.id != obj.id and b.id != obj.id
+            )
+        return any(
+            self.holds(relation.relation, obj, [a])
+            for a in self.anchors_for(relation.anchors[0], obj.room)
+            if a.id != obj.id
+        )
+
+    def attribute(self, obj: HouseObject, attr: AttributeSpec, legacy: bool) -> bool:
+        """One attribute of a goal; a flat relation attribute is read as a relation to an
+        anchor of that category without attributes (``legacy``: the first generator's
+        centre-distance "near", for goals without structured relations)."""
+        if attr.kind != "relation":
+            return self.own_attribute(obj, attr)
+        kind = attr.relation or "near"
+        if legacy and kind == "near":
+            cats = self.covered(attr.value)
+            return any(o.category in cats and _near(obj, o) for o in self.house.objects)
+        anchor = Anchor(category=attr.value)
+        if kind == "between":  # a lone flat "between": the other anchor may be anything
+            others = [o for o in self.room_objects(obj.room) if o.id != obj.id]
+            return any(
+                self.holds("between", obj, [a, b])
+                for a in self.anchors_for(anchor, obj.room)
+                for b in others
+                if a.id != b.id and a.id != obj.id
+            )
+        return self.relation_true(Relation(relation=kind, anchors=(anchor,)), obj)
+
+    def fits(
+        self,
+        obj: HouseObject,
+        attributes: Sequence[AttributeSpec],
+        relations: Sequence[Relation],
+    ) -> bool:
+        """Whether ``obj`` has every attribute and stands in every relation (flat relation
+        attributes that mirror ``relations`` are judged by them)."""
+        legacy = not relations
+        for a in attributes:
+            if a.kind == "relation" and relations and _mirrors(a, relations):
+                continue
+            if not self.attribute(obj, a, legacy):
+                return False
+        return all(self.relation_true(r, obj) for r in relations)
+
+    # -- goals and regions --------------------------------------------------------------
+    def region_rooms(self, room_type: str, spec: RegionSpec) -> list[str]:
+        """Room ids whose ``room_type`` area holds an object fitting ``spec``."""
+        out = []
+        for room in self.house.rooms:
+            if room_type not in room.types:
+                continue
+            for o in self.room_objects(room.id):
+                if self.room_type_of(o) == room_type and spec.matches(o, self):
+                    out.append(room.id)
+                    break
+        return out
+
+    def targets(self, goal: Goal, region: RegionSpec | None = None) -> list[str]:
+        """Ids of the objects that satisfy ``goal`` (region goals need the ``RegionSpec``)."""
+        objs = self.objects_covered(goal.category, goal.vocabulary_matches)
+        if goal.granularity == Granularity.ROOM:
+            types = set(goal.room_types)
+            objs = [o for o in objs if self.room_type_of(o) in types]
+        elif goal.granularity == Granularity.REGION:
+            if region is None:
+                raise ValueError("region goals need the RegionSpec to be matched")
+            assert goal.room_type is not None
+            objs = [o for o in objs if self.room_type_of(o) == goal.room_type]
+            rooms = set(self.region_rooms(goal.room_type, region))
+            objs = [o for o in objs if o.room in rooms]
+        return [o.id for o in objs if self.fits(o, goal.attributes, goal.relations)]
+
+
 def object_has_attribute(house: House, obj: HouseObject, attr: AttributeSpec) -> bool:
-    """Whether ``obj`` has ``attr`` in the ground truth."""
-    if attr.kind == "relation":
-        return any(o.category == attr.value and _near(obj, o) for o in house.objects)
-    return obj.attributes[attr.kind] == attr.value
+    """Whether ``obj`` has ``attr`` in the ground truth (a flat relation attribute: the
+    relation towards an object of that category in its room, as :class:`GroundTruth` reads
+    it for a goal with structured relations)."""
+    return GroundTruth(house).attribute(obj, attr, legacy=False)
 
 
 @dataclass(frozen=True)
 class RegionSpec:
-    """What a region description names: a category, optionally with attributes."""
+    """What a region description names: a category, optionally with attributes and relations
+    to anchors in the same room ("a lamp beside the white bed")."""
 
     category: str
     attributes: tuple[tuple[str, str], ...] = ()
+    relations: tuple[Relation, ...] = ()
+    vocabulary_matches: tuple[str, ...] = ()
 
     def text(self) -> str:
         """The description as it reads in the instruction ("a red armchair")."""
         words = [v for _, v in self.attributes]
-        return _article(" ".join([*words, self.category]))
+        head = _article(" ".join([*words, self.category]))
+        rels = [r.text or r.phrase() for r in self.relations]
+        return " ".join([head, *rels])
 
-    def matches(self, obj: HouseObject) -> bool:
-        """Whether an object fits the description."""
-        return obj.category == self.category and all(
-            obj.attributes[k] == v for k, v in self.attributes
-        )
+    def matches(self, obj: HouseObject, truth: GroundTruth | None = None) -> bool:
+        """Whether an object fits the description (relations need the house's truth)."""
+        attrs = tuple(AttributeSpec(kind=k, value=v) for k, v in self.attributes)
+        if truth is None:
+            if self.relations:
+                raise ValueError("a region description with relations needs the GroundTruth")
+            voc = load_vocabulary()
+            cat_ok = (
+                voc.covers(self.category, obj.category)
+                if voc.is_category(self.category)
+                else any(voc.covers(m, obj.category) for m in self.vocabulary_matches)
+            )
+            return cat_ok and all(GroundTruth.own_attribute(obj, a) for a in attrs)
+        if obj.category not in truth.covered(self.category, self.vocabulary_matches):
+            return False
+        return truth.fits(obj, attrs, self.relations)
+
+    def as_info(self) -> dict[str, Any]:
+        """The structured form stored in an episode's ``info["region_has"]``."""
+        out: dict[str, Any] = {"category": self.category, "attributes": dict(self.attributes)}
+        if self.relations:
+            out["relations"] = [r.model_dump(mode="json") for r in self.relations]
+        if self.vocabulary_matches:
+            out["vocabulary_matches"] = list(self.vocabulary_matches)
+        return out
 
 
 def rooms_matching_region(house: House, room_type: str, spec: RegionSpec) -> list[str]:
     """Room ids whose ``room_type`` area holds an object fitting ``spec``."""
-    out = []
-    for room in house.rooms:
-        if room_type not in room.types:
-            continue
-        for o in house.objects:
-            if o.room == room.id and object_room_type(house, o) == room_type and spec.matches(o):
-                out.append(room.id)
-                break
-    return out
+    return GroundTruth(house).region_rooms(room_type, spec)
 
 
-def matching_targets(house: House, goal: Goal, region: RegionSpec | None = None) -> list[str]:
+def matching_targets(
+    house: House,
+    goal: Goal,
+    region: RegionSpec | None = None,
+    truth: GroundTruth | None = None,
+) -> list[str]:
     """Ids of the objects that satisfy ``goal`` in the ground truth of ``house``."""
-    objs = [o for o in house.objects if o.category == goal.category]
-    if goal.granularity in (Granularity.ROOM, Granularity.REGION):
-        objs = [o for o in objs if object_room_type(house, o) == goal.room_type]
-    if goal.granularity == Granularity.REGION:
-        if region is None:
-            raise ValueError("region goals need the RegionSpec to be matched")
-        assert goal.room_type is not None
-        rooms = set(rooms_matching_region(house, goal.room_type, region))
-        objs = [o for o in objs if o.room in rooms]
-    for attr in goal.attributes:
-        objs = [o for o in objs if object_has_attribute(house, o, attr)]
-    return [o.id for o in objs]
+    return (truth or GroundTruth(house)).targets(goal, region)
 
 
 # -- view points -------------------------------------------------------------------------
@@ -220,6 +452,10 @@ class _Scene:
     raster: WorldRaster
     nav: NavGrid
     view_points: dict[str, list[tuple[float, float]]]
+    truth: GroundTruth = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.truth = GroundTruth(self.house)
 
     def reachable(self, ids: Iterable[str]) -> list[str]:
         return [i for i in ids if self.view_points.get(i)]
@@ -247,31 +483,340 @@ def _instruction(goal: Goal, region: RegionSpec | None = None, description: str 
     return f"Find the {description}"
 
 
-def _instance_description(
-    house: House, obj: HouseObject, others: list[HouseObject], rng: np.random.Generator
-) -> tuple[str, tuple[AttributeSpec, ...]] | None:
-    """The shortest attribute description true of ``obj`` and of no other same-category object."""
-    kinds = list(ATTRIBUTE_KINDS)
-    rng.shuffle(kinds)
-    combos: list[tuple[str, ...]] = [(k,) for k in kinds]
-    combos += [(a, b) for i, a in enumerate(kinds) for b in kinds[i + 1 :]]
-    order = {"size": 0, "shape": 1, "colour": 2, "material": 3}  # English adjective order
-    for combo in combos:
-        if all(any(o.attributes[k] != obj.attributes[k] for k in combo) for o in others):
-            ks = sorted(combo, key=order.__getitem__)
-            attrs = tuple(AttributeSpec(kind=k, value=obj.attributes[k]) for k in ks)
-            words = " ".join(obj.attributes[k] for k in ks)
-            return f"{words} {obj.category}", attrs
-    # a relation to a nearby object that no other instance is near
-    near = sorted(
-        {o.category for o in house.objects if _near(obj, o) and o.category != obj.category}
+RELATION_PHRASES: dict[str, tuple[str, ...]] = {
+    "on": ("on", "on top of"),
+    "with": ("with",),
+    "under": ("under", "underneath"),
+    "above": ("above", "over"),
+    "below": ("below",),
+    "inside": ("inside",),
+    "at_foot_of": ("at the foot of",),
+    "at_head_of": ("at the head of",),
+    "left_of": ("to the left of",),
+    "right_of": ("to the right of",),
+    "in_front_of": ("in front of",),
+    "behind": ("behind",),
+    "beside": ("next to", "beside", "by"),
+    "against": ("against",),
+    "facing": ("facing",),
+    "across_from": ("across from", "opposite"),
+    "between": ("between",),
+    "near": ("near",),
+}
+"""How the generator writes each relation kind it uses (the rule parser reads every phrase
+back to its kind: tested).  ``around`` ("the chair around the table" names no single chair)
+and ``in_corner_of`` (its anchor is a room) are never generated."""
+
+P_ATTRIBUTES_ONLY = 0.3
+"""Chance an instance description uses attributes alone when it also could use a relation
+(LangMap tells most instances apart by relations to nearby objects)."""
+P_REGION_RELATION = 0.5
+"""Chance a region description states a relation ("a lamp beside the bed") when one fits."""
+REDUNDANT_WEIGHT = 0.25
+"""Weight of a description with one attribute more than it needs (as people write them)."""
+ANCHOR_ATTRIBUTE_WEIGHT = 0.6
+"""Weight factor per attribute an anchor needs to pick out one object of its room."""
+
+_FRONTED = frozenset(
+    {"bed", "crib", "sofa", "armchair", "desk", "dresser", "wardrobe", "tv stand", "fireplace",
+     "sideboard", "bookshelf", "counter", "stove", "refrigerator", "dishwasher",
+     "washing machine", "dryer", "toilet", "sink", "bathtub", "piano", "cabinet",
+     "filing cabinet", "tool cabinet", "nightstand", "bench", "toy chest", "kitchen island",
+     "shoe rack", "tv", "treadmill"}
+)  # fmt: skip
+"""Furniture with a front a person reads left / right / in front of / behind from."""
+_SEATS = frozenset({"sofa", "armchair", "chair", "office chair", "bench", "stool"})
+_FACED = frozenset({"tv", "fireplace", "tv stand", "desk", "piano", "computer", "sofa", "bed"})
+_BEDS = frozenset({"bed"})
+
+
+def _is(voc: Vocabulary, category: str, group: frozenset[str]) -> bool:
+    """Whether ``category`` is in ``group`` or a kind of one of its members."""
+    return category in group or bool(voc.ancestors(category) & group)
+
+
+def _floor(o: HouseObject) -> bool:
+    return o.supported_by is None and not o.wall_mounted and o.bottom <= 0.05
+
+
+def natural_relations(truth: GroundTruth, t: HouseObject, a: HouseObject) -> list[str]:
+    """The one-anchor relation kinds a person would use to place ``t`` by ``a`` that hold.
+
+    An object resting on another is "on" it (and the support is "with" it); otherwise
+    vertical relations, the bed's foot and head, a piece of furniture's left / right / front
+    / back, beside, against, a seat facing or across from something; "near" only when
+    nothing more specific holds.
+    """
+    voc = truth.vocabulary
+    h = truth.holds
+    if h("on", t, [a]):
+        return ["on"]
+    if h("on", a, [t]) or h("inside", a, [t]):
+        return ["with"] if h("with", t, [a]) else []
+    if h("inside", t, [a]):
+        return ["inside"]
+    kinds: list[str] = []
+    if h("under", t, [a]):
+        kinds.append("under")
+    if h("above", t, [a]) and (t.wall_mounted or t.bottom >= a.top + 0.15):
+        kinds.append("above")
+    if a.wall_mounted and h("below", t, [a]):
+        kinds.append("below")
+    if kinds:
+        return kinds
+    bed = _is(voc, a.category, _BEDS) and _floor(a)
+    if bed and _floor(t) and h("at_foot_of", t, [a]):
+        kinds.append("at_foot_of")
+    if bed and not t.wall_mounted and h("at_head_of", t, [a]):
+        kinds.append("at_head_of")
+    if _is(voc, a.category, _FRONTED) and _floor(a):
+        kinds += [k for k in ("left_of", "right_of") if h(k, t, [a])]
+        if "at_foot_of" not in kinds and h("in_front_of", t, [a]):
+            kinds.append("in_front_of")
+        if "at_head_of" not in kinds and h("behind", t, [a]):
+            kinds.append("behind")
+    if h("beside", t, [a]):
+        kinds.append("beside")
+    if _floor(t) and _floor(a) and h("against", t, [a]):
+        kinds.append("against")
+    seat = _floor(t) and _is(voc, t.category, _SEATS)
+    if seat and _is(voc, a.category, _FACED) and h("facing", t, [a]):
+        kinds.append("facing")
+    furn = _FRONTED | _SEATS
+    if (
+        _floor(t)
+        and _floor(a)
+        and _is(voc, t.category, furn)
+        and _is(voc, a.category, furn)
+        and h("across_from", t, [a])
+    ):
+        kinds.append("across_from")
+    if not kinds and h("near", t, [a]):
+        kinds.append("near")
+    return kinds
+
+
+def _attribute_specs(obj: HouseObject, kinds: Sequence[str]) -> tuple[AttributeSpec, ...]:
+    ks = sorted(kinds, key=_ORDER.__getitem__)
+    return tuple(AttributeSpec(kind=k, value=obj.attributes[k]) for k in ks)
+
+
+def _distinguishing(
+    obj: HouseObject, others: Sequence[HouseObject], allow_empty: bool
+) -> list[tuple[tuple[str, ...], int]]:
+    """Attribute kind combinations (at most two) telling ``obj`` from every one of
+    ``others``: those of the smallest size (extra 0) and one larger (extra 1)."""
+    sizes = [0, 1, 2] if allow_empty else [1, 2]
+    found: list[tuple[tuple[str, ...], int]] = []
+    smallest: int | None = None
+    for n in sizes:
+        if smallest is not None and n > smallest + 1:
+            break
+        for combo in combinations(ATTRIBUTE_KINDS, n):
+            if all(any(o.attributes[k] != obj.attributes[k] for k in combo) for o in others):
+                if smallest is None:
+                    smallest = n
+                found.append((combo, n - smallest))
+    return found
+
+
+def _anchor_phrasings(truth: GroundTruth, a: HouseObject, target: HouseObject) -> list[Anchor]:
+    """Ways to name ``a`` so that the phrase picks out one object of its room (the target
+    aside): its category, with the fewest attributes that need be added."""
+    cats = truth.covered(a.category)
+    same = [
+        o
+        for o in truth.room_objects(a.room)
+        if o.id not in (a.id, target.id) and o.category in cats
+    ]
+    out = []
+    for combo, extra in _distinguishing(a, same, allow_empty=True):
+        if extra:
+            continue
+        attrs = _attribute_specs(a, combo)
+        text = " ".join([*(x.value for x in attrs), a.category])
+        out.append(Anchor(category=a.category, attributes=attrs, text=text))
+    return out
+
+
+def _relation(kind: str, phrase: str, anchors: Sequence[Anchor]) -> Relation:
+    """A relation written ``phrase`` (its text as the rule parser keeps it)."""
+    if kind == "between":
+        text = f"{phrase} the {anchors[0].text} and the {anchors[1].text}"
+    elif kind == "with":
+        text = f"{phrase} {_article(anchors[0].text)}"
+    else:
+        text = f"{phrase} the {anchors[0].text}"
+    return Relation(relation=kind, anchors=tuple(anchors), text=text)
+
+
+def _mirror(relation: Relation, phrase: str) -> list[AttributeSpec]:
+    """The flat ``relation`` attributes the rule parser writes for ``relation``."""
+    kind = "near" if phrase in FLAT_NEAR_PHRASES else relation.relation
+    return [
+        AttributeSpec(kind="relation", value=a.category, relation=kind) for a in relation.anchors
+    ]
+
+
+@dataclass(frozen=True)
+class _Desc:
+    """One way to describe an instance: its attributes and at most one relation."""
+
+    kind: str  # "attributes" or the relation kind
+    attrs: tuple[AttributeSpec, ...]
+    relation: Relation | None
+    phrase: str
+    weight: float
+
+    def goal_and_text(self, category: str) -> tuple[Goal, str]:
+        words = [*(a.value for a in self.attrs), category]
+        attrs = list(self.attrs)
+        rels: tuple[Relation, ...] = ()
+        if self.relation is not None:
+            words.append(self.relation.text)
+            attrs += _mirror(self.relation, self.phrase)
+            rels = (self.relation,)
+        goal = Goal(
+            granularity=Granularity.INSTANCE,
+            category=category,
+            attributes=tuple(attrs),
+            relations=rels,
+        )
+        return goal, " ".join(words)
+
+
+def _pair_relations(
+    truth: GroundTruth, t: HouseObject, rng: np.random.Generator
+) -> list[tuple[str, str, tuple[Anchor, ...]]]:
+    """(kind, phrase, anchors) of every natural relation of ``t`` to objects of its room
+    (``between``: two floor-standing objects either side of it)."""
+    voc = truth.vocabulary
+    own = truth.covered(t.category)
+    room = [
+        o
+        for o in truth.room_objects(t.room)
+        if o.id != t.id and o.category not in own and not voc.covers(o.category, t.category)
+    ]
+    out: list[tuple[str, str, tuple[Anchor, ...]]] = []
+    for a in room:
+        kinds = natural_relations(truth, t, a)
+        if not kinds:
+            continue
+        phrasings = _anchor_phrasings(truth, a, t)
+        for kind in kinds:
+            phrases = RELATION_PHRASES[kind]
+            for anchor in phrasings:
+                phrase = phrases[int(rng.integers(len(phrases)))]
+                out.append((kind, phrase, (anchor,)))
+    if not t.wall_mounted:
+        near = [o for o in room if _floor(o) and math.hypot(o.x - t.x, o.y - t.y) <= 3.0]
+        for a, b in combinations(near, 2):
+            if a.category == b.category or not truth.holds("between", t, [a, b]):
+                continue
+            pa, pb = _anchor_phrasings(truth, a, t), _anchor_phrasings(truth, b, t)
+            if pa and pb:
+                out.append(("between", "between", (pa[0], pb[0])))
+    return out
+
+
+def _instance_options(truth: GroundTruth, t: HouseObject, rng: np.random.Generator) -> list[_Desc]:
+    """Every valid description of ``t`` (true of it and of no other object its category
+    covers, under the ground truth's relation reading), weighted."""
+    others = [o for o in truth.objects_covered(t.category) if o.id != t.id]
+    out: list[_Desc] = []
+    for combo, extra in _distinguishing(t, others, allow_empty=False):
+        w = 1.0 if extra == 0 else REDUNDANT_WEIGHT
+        out.append(_Desc("attributes", _attribute_specs(t, combo), None, "", w))
+    for kind, phrase, anchors in _pair_relations(truth, t, rng):
+        rel = _relation(kind, phrase, anchors)
+        related = [o for o in others if truth.relation_true(rel, o)]
+        n_anchor_attrs = sum(len(a.attributes) for a in anchors)
+        for combo, extra in _distinguishing(t, related, allow_empty=True):
+            w = (1.0 if extra == 0 else REDUNDANT_WEIGHT) * ANCHOR_ATTRIBUTE_WEIGHT**n_anchor_attrs
+            out.append(_Desc(kind, _attribute_specs(t, combo), rel, phrase, w))
+    return out
+
+
+def _pick(
+    options: dict[str, list[Any]],
+    weights: dict[str, list[float]],
+    rng: np.random.Generator,
+    p_plain: float,
+    plain: str,
+) -> tuple[str, int]:
+    """A kind (``plain`` with probability ``p_plain`` when there are others, else uniform
+    among the rest), then one of its options by weight."""
+    kinds = sorted(options)
+    rel_kinds = [k for k in kinds if k != plain]
+    if plain in options and (not rel_kinds or rng.random() < p_plain):
+        k = plain
+    else:
+        k = rel_kinds[int(rng.integers(len(rel_kinds)))]
+    w = np.asarray(weights[k], dtype=np.float64)
+    return k, int(rng.choice(len(w), p=w / w.sum()))
+
+
+def _relation_meaning(relations: Sequence[Relation]) -> list[tuple[Any, ...]]:
+    return [
+        (
+            r.relation,
+            tuple(
+                (a.category, a.vocabulary_matches, tuple((x.kind, x.value) for x in a.attributes))
+                for a in r.anchors
+            ),
+        )
+        for r in relations
+    ]
+
+
+def goal_meaning(goal: Goal) -> tuple[Any, ...]:
+    """What a goal says, without its texts: level, category, rooms, region text, attributes
+    (flat mirrors included) and relations with their anchors' categories and attributes."""
+    return (
+        goal.granularity,
+        goal.category,
+        goal.vocabulary_matches,
+        goal.room_types,
+        goal.region_description,
+        tuple((a.kind, a.value, a.relation) for a in goal.attributes),
+        tuple(_relation_meaning(goal.relations)),
     )
-    rng.shuffle(near)
-    for cat in near:
-        rel = AttributeSpec(kind="relation", value=cat, relation="near")
-        if not any(object_has_attribute(house, o, rel) for o in others):
-            return f"{obj.category} near the {cat}", (rel,)
-    return None
+
+
+def _region_reads_back(spec: RegionSpec, parser: GoalParser) -> bool:
+    """Whether the parser reads ``spec``'s text as ``spec`` (category, attributes, relations)."""
+    try:
+        g = parser("find " + spec.text())
+    except ValueError:
+        return False
+    attrs = tuple((a.kind, a.value) for a in g.attributes if a.kind != "relation")
+    return (
+        g.category == spec.category
+        and g.vocabulary_matches == spec.vocabulary_matches
+        and attrs == spec.attributes
+        and _relation_meaning(g.relations) == _relation_meaning(spec.relations)
+    )
+
+
+def _reads_back(
+    instruction: str, goal: Goal, parser: GoalParser | None, region: RegionSpec | None = None
+) -> Goal | None:
+    """The goal to store when ``instruction`` parses back to ``goal``'s meaning (the parsed
+    one: the reference parse is then the agent's own), ``None`` when it would be misread."""
+    if parser is None:
+        return goal
+    try:
+        parsed = parser(instruction)
+    except ValueError:
+        log.debug("generated instruction %r does not parse", instruction)
+        return None
+    if goal_meaning(parsed) != goal_meaning(goal):
+        log.debug("generated instruction %r parses as %s", instruction, parsed)
+        return None
+    if region is not None and not _region_reads_back(region, parser):
+        log.debug("region description %r parses differently", region.text())
+        return None
+    return parsed
 
 
 def _start_pose(
@@ -283,7 +828,7 @@ def _start_pose(
     max_d: float = 30.0,
 ) -> tuple[Pose, float] | None:
     sources = [vp for t in targets for vp in scene.view_points[t]]
-    field = scene.nav.distance_field(sources)
+    field_ = scene.nav.distance_field(sources)
     spec = scene.nav.spec
     rows, cols = np.nonzero(scene.nav.navigable)
     if rows.size == 0:
@@ -300,7 +845,7 @@ def _start_pose(
             pool = np.arange(rows.size)
         k = int(pool[rng.integers(pool.size)])
         x, y = float(xs[k]), float(ys[k])
-        d = field.value(x, y)
+        d = field_.value(x, y)
         if min_d <= d <= max_d:
             yaw = float(rng.uniform(-math.pi, math.pi))
             return Pose(x=round(x, 4), y=round(y, 4), yaw=round(yaw, 6)), d
@@ -315,10 +860,15 @@ def generate_episodes(
     config: SapNavConfig | None = None,
     levels: Sequence[Granularity] = tuple(Granularity),
     p_other_room: float = 0.85,
+    parser: GoalParser | None = None,
 ) -> list[Episode]:
     """Up to ``per_level`` episodes per granularity for ``house`` (fewer where impossible).
 
     ``house_ref`` says how the episode file refers to the house (defaults to its seed).
+    ``parser`` (``RuleBasedParser().parse``; the suites and the command line pass it) reads
+    every instruction back: one whose parse means something else is not emitted, and the
+    stored goal is the parse.  Every description is checked against the ground truth
+    (:class:`GroundTruth`) either way.
     """
     cfg = config or SapNavConfig()
     if house_ref is None:
@@ -327,6 +877,9 @@ def generate_episodes(
         house_ref = HouseRef(seed=house.seed)
     rng = np.random.default_rng(seed)
     scene = _scene(house, cfg)
+    makers: dict[
+        Granularity, Callable[[_Scene, np.random.Generator, GoalParser | None], list[_Cand]]
+    ]
     makers = {
         Granularity.SCENE: _scene_goals,
         Granularity.ROOM: _room_goals,
@@ -335,7 +888,7 @@ def generate_episodes(
     }
     episodes: list[Episode] = []
     for level in levels:
-        candidates = makers[level](scene, rng)
+        candidates = makers[level](scene, rng, parser)
         candidates = [candidates[i] for i in rng.permutation(len(candidates))]
         made = 0
         seen: set[str] = set()
@@ -384,102 +937,180 @@ def _by_category(scene: _Scene) -> dict[str, list[HouseObject]]:
     return out
 
 
-def _scene_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
+def _scene_goals(scene: _Scene, rng: np.random.Generator, parser: GoalParser | None) -> list[_Cand]:
     out: list[_Cand] = []
-    for cat, objs in sorted(_by_category(scene).items()):
-        targets = scene.reachable(o.id for o in objs)
-        if targets and len(targets) == len(objs):
-            goal = Goal(granularity=Granularity.SCENE, category=cat)
-            out.append((goal, _instruction(goal), targets, {}))
+    for cat in sorted(_by_category(scene)):
+        goal = Goal(granularity=Granularity.SCENE, category=cat)
+        ids = scene.truth.targets(goal)
+        targets = scene.reachable(ids)
+        if targets and len(targets) == len(ids):
+            instruction = _instruction(goal)
+            stored = _reads_back(instruction, goal, parser)
+            if stored is not None:
+                out.append((stored, instruction, targets, {}))
     return out
 
 
-def _room_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
+def _room_goals(scene: _Scene, rng: np.random.Generator, parser: GoalParser | None) -> list[_Cand]:
     out: list[_Cand] = []
     h = scene.house
-    for cat, objs in sorted(_by_category(scene).items()):
+    for cat in sorted(_by_category(scene)):
+        objs = scene.truth.objects_covered(cat)
         types = sorted({object_room_type(h, o) for o in objs})
         if len(types) < 2:
             continue  # the category must also exist in rooms of other types
         for t in types:
             goal = Goal(granularity=Granularity.ROOM, category=cat, room_type=t)
-            ids = matching_targets(h, goal)
+            ids = scene.truth.targets(goal)
             targets = scene.reachable(ids)
             if targets and len(targets) == len(ids):
-                out.append((goal, _instruction(goal), targets, {}))
+                instruction = _instruction(goal)
+                stored = _reads_back(instruction, goal, parser)
+                if stored is not None:
+                    out.append((stored, instruction, targets, {}))
     return out
 
 
-def _region_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
+def _region_specs(
+    scene: _Scene,
+    room_id: str,
+    room_type: str,
+    contents: Sequence[HouseObject],
+    rng: np.random.Generator,
+) -> list[RegionSpec]:
+    """Descriptions true of room ``room_id`` and of no other room of ``room_type``: an object
+    only it holds (with its colour if need be), or an object in a relation to another."""
+    truth = scene.truth
+    specs: list[RegionSpec] = []
+    for o in contents:
+        for attrs in ((), (("colour", o.colour),)):
+            spec = RegionSpec(o.category, attrs)
+            if truth.region_rooms(room_type, spec) == [room_id]:
+                specs.append(spec)
+                break
+    voc = truth.vocabulary
+    for o in contents:
+        for a in truth.room_objects(room_id):
+            if (
+                a.id == o.id
+                or voc.covers(o.category, a.category)
+                or voc.covers(a.category, o.category)
+            ):
+                continue
+            kinds = natural_relations(truth, o, a)
+            if not kinds:
+                continue
+            phrasings = _anchor_phrasings(truth, a, o)
+            for kind in kinds:
+                phrases = RELATION_PHRASES[kind]
+                for anchor in phrasings:
+                    phrase = phrases[int(rng.integers(len(phrases)))]
+                    spec = RegionSpec(o.category, (), (_relation(kind, phrase, (anchor,)),))
+                    if truth.region_rooms(room_type, spec) == [room_id]:
+                        specs.append(spec)
+    return specs
+
+
+def _region_goals(
+    scene: _Scene, rng: np.random.Generator, parser: GoalParser | None
+) -> list[_Cand]:
     out: list[_Cand] = []
     h = scene.house
+    truth = scene.truth
+    voc = truth.vocabulary
     for t in sorted({a.type for r in h.rooms for a in r.areas}):
         rooms = [r for r in h.rooms if t in r.types]
         if len(rooms) < 2:
             continue
         contents = {
-            r.id: [o for o in h.objects if o.room == r.id and object_room_type(h, o) == t]
+            r.id: [o for o in truth.room_objects(r.id) if truth.room_type_of(o) == t]
             for r in rooms
         }
         for room in rooms:
             siblings = [r for r in rooms if r.id != room.id]
-            # a distinguishing description: something only this room (of type t) has
-            specs: list[RegionSpec] = []
-            for o in contents[room.id]:
-                for attrs in ((), (("colour", o.colour),)):
-                    spec = RegionSpec(o.category, attrs)
-                    if rooms_matching_region(h, t, spec) == [room.id]:
-                        specs.append(spec)
-                        break
+            specs = _region_specs(scene, room.id, t, contents[room.id], rng)
             if not specs:
                 continue
             for cat in sorted({o.category for o in contents[room.id]}):
                 # the sibling must also hold the category, so the room type alone is not enough
-                if not any(o.category == cat for s in siblings for o in contents[s.id]):
+                if not any(voc.covers(cat, o.category) for s in siblings for o in contents[s.id]):
                     continue
-                usable = [s for s in specs if s.category != cat]
-                if not usable:
-                    continue
-                spec = usable[int(rng.integers(len(usable)))]
-                goal = Goal(
-                    granularity=Granularity.REGION,
-                    category=cat,
-                    room_type=t,
-                    region_description=spec.text(),
-                )
-                ids = matching_targets(h, goal, spec)
-                targets = scene.reachable(ids)
-                if targets and len(targets) == len(ids):
-                    info = {
-                        "region_room_id": room.id,
-                        "region_has": {
-                            "category": spec.category,
-                            "attributes": dict(spec.attributes),
-                        },
-                    }
-                    out.append((goal, _instruction(goal, spec), targets, info))
+                usable = [
+                    s
+                    for s in specs
+                    if not voc.covers(cat, s.category)
+                    and not any(voc.covers(cat, a.category) for r in s.relations for a in r.anchors)
+                ]
+                options: dict[str, list[RegionSpec]] = {}
+                for s in usable:
+                    options.setdefault(s.relations[0].relation if s.relations else "", []).append(s)
+                while options:
+                    weights = {k: [1.0] * len(v) for k, v in options.items()}
+                    kind, i = _pick(options, weights, rng, 1.0 - P_REGION_RELATION, "")
+                    spec = options[kind].pop(i)
+                    if not options[kind]:
+                        del options[kind]
+                    goal = Goal(
+                        granularity=Granularity.REGION,
+                        category=cat,
+                        room_type=t,
+                        region_description=spec.text(),
+                    )
+                    ids = truth.targets(goal, spec)
+                    targets = scene.reachable(ids)
+                    if not targets or len(targets) != len(ids):
+                        continue
+                    instruction = _instruction(goal, spec)
+                    stored = _reads_back(instruction, goal, parser, spec)
+                    if stored is None:
+                        continue
+                    info = {"region_room_id": room.id, "region_has": spec.as_info()}
+                    out.append((stored, instruction, targets, info))
+                    break
     return out
 
 
-def _instance_goals(scene: _Scene, rng: np.random.Generator) -> list[_Cand]:
+def _instance_goals(
+    scene: _Scene, rng: np.random.Generator, parser: GoalParser | None
+) -> list[_Cand]:
     out: list[_Cand] = []
-    h = scene.house
+    truth = scene.truth
     for cat, objs in sorted(_by_category(scene).items()):
-        if len(objs) < 2:
+        if len(truth.objects_covered(cat)) < 2:
             continue
         for obj in objs:
             if not scene.view_points.get(obj.id):
                 continue
-            others = [o for o in objs if o.id != obj.id]
-            desc = _instance_description(h, obj, others, rng)
-            if desc is None:
-                continue
-            text, attrs = desc
-            goal = Goal(granularity=Granularity.INSTANCE, category=cat, attributes=attrs)
-            if matching_targets(h, goal) != [obj.id]:
-                continue
-            out.append((goal, _instruction(goal, description=text), [obj.id], {}))
+            found = _describe_instance(truth, obj, rng, parser)
+            if found is not None:
+                goal, text = found
+                out.append((goal, _instruction(goal, description=text), [obj.id], {}))
     return out
+
+
+def _describe_instance(
+    truth: GroundTruth, obj: HouseObject, rng: np.random.Generator, parser: GoalParser | None
+) -> tuple[Goal, str] | None:
+    """A description true of ``obj`` alone, sampled among the valid ones (a kind first —
+    attributes alone, or one of the relation kinds that fit — then one by weight); each is
+    checked against the ground truth and, given a parser, read back."""
+    options: dict[str, list[_Desc]] = {}
+    for d in _instance_options(truth, obj, rng):
+        options.setdefault(d.kind, []).append(d)
+    while options:
+        weights = {k: [d.weight for d in v] for k, v in options.items()}
+        kind, i = _pick(options, weights, rng, P_ATTRIBUTES_ONLY, "attributes")
+        d = options[kind].pop(i)
+        if not options[kind]:
+            del options[kind]
+        goal, text = d.goal_and_text(obj.category)
+        if truth.targets(goal) != [obj.id]:
+            log.debug("description %r is not unique in %s", text, truth.house.name)
+            continue
+        stored = _reads_back(_instruction(goal, description=text), goal, parser)
+        if stored is not None:
+            return stored, text
+    return None
 
 
 def region_spec_of(episode: Episode) -> RegionSpec | None:
@@ -487,7 +1118,12 @@ def region_spec_of(episode: Episode) -> RegionSpec | None:
     has = episode.info.get("region_has")
     if not has:
         return None
-    return RegionSpec(str(has["category"]), tuple(sorted(dict(has.get("attributes", {})).items())))
+    return RegionSpec(
+        str(has["category"]),
+        tuple(sorted(dict(has.get("attributes", {})).items())),
+        tuple(Relation.model_validate(r) for r in has.get("relations", [])),
+        tuple(str(m) for m in has.get("vocabulary_matches", [])),
+    )
 
 
 # -- files -------------------------------------------------------------------------------
@@ -517,12 +1153,51 @@ def save_episodes(episodes: Sequence[Episode], path: str | Path) -> Path:
     return p
 
 
+def _adopt_old_house_paths(records: list[tuple[str, Any]], path: str | Path) -> None:
+    """Episode files written before house paths were relative to the file named them as given
+    on the command line: absolute, or relative to the working directory of that run.  Such a
+    path that names an existing house file inside the episode file's folder is rewritten, in
+    place, to the path relative to that folder (and said in the log); anything else is left
+    for :func:`~sapnav_bt.core.records.confine_house_paths` to judge, which refuses a file
+    outside the folder as before."""
+    root = Path(path).resolve().parent
+    for where, rec in records:
+        house = rec.get("house") if isinstance(rec, dict) else None
+        name = house.get("path") if isinstance(house, dict) else None
+        if not isinstance(name, str) or not name.strip() or "\\" in name:
+            continue
+        p = Path(name)
+        if not p.is_absolute() and (".." in p.parts or (root / p).exists()):
+            continue  # a relative path under the root (or one the check will refuse)
+        try:
+            target = p.resolve()
+        except (OSError, RuntimeError):
+            continue
+        if not target.is_file() or not target.is_relative_to(root):
+            continue
+        rel = target.relative_to(root).as_posix()
+        log.warning(
+            "%s, %s: house path %r written by an older sapnav (%s); read as %r, relative to "
+            "the episode file (save the file again to store it so)",
+            path,
+            where,
+            name,
+            "absolute" if p.is_absolute() else "relative to the working directory",
+            rel,
+        )
+        assert isinstance(house, dict)
+        house["path"] = rel
+
+
 def load_episodes(path: str | Path) -> list[Episode]:
     """Read an episode file written by :func:`save_episodes` (or by hand), validated.
 
     House files are named relative to the episode file's folder and may not leave it
-    (:func:`~sapnav_bt.core.records.confine_house_paths`)."""
+    (:func:`~sapnav_bt.core.records.confine_house_paths`); an older file's absolute or
+    working-directory-relative path to a house inside that folder is read as the relative
+    path it names (:func:`_adopt_old_house_paths`)."""
     records = read_records(path, "episodes", EpisodeFileError)
+    _adopt_old_house_paths(records, path)
     episodes = validate_records(
         records, Episode, lambda e: e.episode_id, EpisodeFileError, path, "episode_id"
     )
@@ -531,19 +1206,36 @@ def load_episodes(path: str | Path) -> list[Episode]:
 
 # -- episodes from a free instruction ------------------------------------------------------
 
+_RELATION_WORDS = frozenset(
+    p.split()[0] for phrases in RELATION_PHRASES.values() for p in phrases
+) | {"near", "beside", "under", "above", "below", "between", "behind", "with"}
 
-def region_spec_from_text(description: str) -> RegionSpec:
-    """Read a region description like "a red armchair" into a :class:`RegionSpec`."""
-    from ..core.vocabulary import load_vocabulary
 
+def region_spec_from_text(description: str, parser: GoalParser | None = None) -> RegionSpec:
+    """Read a region description like "a red armchair" into a :class:`RegionSpec`.
+
+    With ``parser`` (``RuleBasedParser().parse``) any description it reads ("a lamp beside
+    the white bed"): the category, attributes and relations of its parse.  Without, a
+    category with colours only; a description that states a relation then raises
+    ``ValueError`` (it would be misread)."""
+    if parser is not None:
+        g = parser("find " + description)
+        attrs = tuple((a.kind, a.value) for a in g.attributes if a.kind != "relation")
+        return RegionSpec(g.category, attrs, g.relations, g.vocabulary_matches)
     voc = load_vocabulary()
     words = [
         w for w in description.lower().replace("-", " ").split() if w not in ("a", "an", "the")
     ]
-    for n in (3, 2, 1):
-        for i in range(len(words) - n, -1, -1):
+    for i in range(len(words)):
+        for n in (3, 2, 1):
             phrase = " ".join(words[i : i + n])
-            if voc.is_category(phrase):
+            if len(words[i : i + n]) == n and voc.is_category(phrase):
+                rest = words[i + n :]
+                if rest and rest[0] in _RELATION_WORDS | {"to", "at", "in", "on", "next", "across"}:
+                    raise ValueError(
+                        f"region description {description!r} states a relation: reading it "
+                        "needs the instruction parser (pass parser=RuleBasedParser().parse)"
+                    )
                 attrs = tuple(("colour", w) for w in words[:i] if w in voc.colours)
                 return RegionSpec(voc.canonical_category(phrase), attrs)
     raise ValueError(f"no object category in region description {description!r}")
@@ -557,24 +1249,26 @@ def episode_for_goal(
     house_ref: HouseRef | None = None,
     config: SapNavConfig | None = None,
     start: Pose | None = None,
+    parser: GoalParser | None = None,
 ) -> Episode:
     """An episode for a user's instruction: targets from the ground truth of ``goal``.
 
     ``goal`` is the reference parse (evaluation code parses the instruction for it); the
-    start pose is drawn as for generated episodes unless given. Raises ``ValueError`` when
-    nothing in the house satisfies the goal.
+    start pose is drawn as for generated episodes unless given; ``parser`` reads a region
+    description with relations. Raises ``ValueError`` when nothing in the house satisfies
+    the goal, saying what was not found.
     """
     cfg = config or SapNavConfig()
     scene = _scene(house, cfg)
     region = (
-        region_spec_from_text(goal.region_description)
+        region_spec_from_text(goal.region_description, parser)
         if goal.granularity == Granularity.REGION and goal.region_description
         else None
     )
-    ids = matching_targets(house, goal, region)
+    ids = scene.truth.targets(goal, region)
     targets = scene.reachable(ids)
     if not targets:
-        raise ValueError(_unsatisfiable(house, instruction, goal, len(ids)))
+        raise ValueError(_unsatisfiable(house, instruction, goal, len(ids), region, scene.truth))
     rng = np.random.default_rng(seed)
     if start is None:
         found = _start_pose(scene, targets, rng, p_other_room=0.85)
@@ -588,7 +1282,7 @@ def episode_for_goal(
             raise ValueError(f"start ({start.x}, {start.y}) cannot reach any target")
     info: dict[str, Any] = {}
     if region is not None:
-        info = {"region_has": {"category": region.category, "attributes": dict(region.attributes)}}
+        info = {"region_has": region.as_info()}
     if house_ref is None:
         house_ref = HouseRef(seed=house.seed) if house.seed is not None else HouseRef(path="?")
     return Episode(
@@ -608,10 +1302,20 @@ def episode_for_goal(
     )
 
 
-def _unsatisfiable(house: House, instruction: str, goal: Goal, n_matching: int) -> str:
-    """Why nothing in ``house`` fits ``instruction``, in plain words, with what it has."""
+def _unsatisfiable(
+    house: House,
+    instruction: str,
+    goal: Goal,
+    n_matching: int,
+    region: RegionSpec | None = None,
+    truth: GroundTruth | None = None,
+) -> str:
+    """Why nothing in ``house`` fits ``instruction``, in plain words, with what it has: no
+    such object, not in that room or area, not with those attributes, or not in that
+    relation."""
     from .describe import category_summary, where_category_is
 
+    truth = truth or GroundTruth(house)
     head = f"nothing in {house.name} satisfies {instruction!r}"
     see = f"(`sapnav sim show {house.seed if house.seed is not None else house.name} --list` "
     see += "lists every room and object)"
@@ -621,9 +1325,42 @@ def _unsatisfiable(house: House, instruction: str, goal: Goal, n_matching: int) 
             "spot within 1 m of the object from which the camera sees it, where a STOP would "
             f"count as a success (it may stand out of reach or out of sight) {see}"
         )
-    if not house.objects_of(goal.category):
-        return f"{head}: it has no {goal.category!r}; it has {category_summary(house)} {see}"
-    return (
-        f"{head}: its {goal.category} objects are not where the instruction says — "
-        f"{where_category_is(house, goal.category)} {see}"
+    objs = truth.objects_covered(goal.category, goal.vocabulary_matches)
+    if not objs:
+        note = ""
+        if not truth.vocabulary.is_category(goal.category):
+            read_as = ", ".join(goal.vocabulary_matches)
+            note = (
+                f" (not in the simulator's vocabulary; read as {read_as})"
+                if goal.vocabulary_matches
+                else " (not in the simulator's vocabulary, and no category of it fits)"
+            )
+        return f"{head}: it has no {goal.category!r}{note}; it has {category_summary(house)} {see}"
+    where = "; ".join(
+        w for c in sorted({o.category for o in objs}) if (w := where_category_is(house, c))
     )
+    in_place = list(objs)
+    if goal.granularity in (Granularity.ROOM, Granularity.REGION):
+        types = set(goal.room_types)
+        in_place = [o for o in objs if object_room_type(house, o) in types]
+        if goal.granularity == Granularity.REGION and in_place and region is not None:
+            assert goal.room_type is not None
+            rooms = set(truth.region_rooms(goal.room_type, region))
+            if not rooms:
+                return (
+                    f"{head}: no {goal.room_type} has {region.text()}; its {goal.category} "
+                    f"objects: {where} {see}"
+                )
+            in_place = [o for o in in_place if o.room in rooms]
+    misplaced = f"{head}: its {goal.category} objects are not where the instruction says"
+    if not in_place:
+        return f"{misplaced} — {where} {see}"
+    own = [a for a in goal.attributes if a.kind != "relation"]
+    with_attrs = [o for o in in_place if all(truth.own_attribute(o, a) for a in own)]
+    if not with_attrs:
+        said = " ".join(a.phrase() for a in own)
+        return f"{head}: no {goal.category} there is {said} — {where} {see}"
+    for rel in goal.relations:
+        if not any(truth.relation_true(rel, o) for o in with_attrs):
+            return f"{head}: no {goal.category} there stands {rel.phrase()} — {where} {see}"
+    return f"{misplaced} — {where} {see}"

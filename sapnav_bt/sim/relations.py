@@ -94,12 +94,14 @@ def _seg_point_dist(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
 
 
 def _inside_poly(p: np.ndarray, poly: np.ndarray) -> bool:
-    # convex polygon, vertices in order: same side of every edge
-    n = len(poly)
+    # convex polygon, vertices in order: same side of every edge (plain floats: fast)
+    pts = poly.tolist() if isinstance(poly, np.ndarray) else poly
+    px, py = float(p[0]), float(p[1])
+    n = len(pts)
     sign = 0.0
     for i in range(n):
-        a, b = poly[i], poly[(i + 1) % n]
-        cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+        (ax, ay), (bx, by) = pts[i], pts[(i + 1) % n]
+        cross = (bx - ax) * (py - ay) - (by - ay) * (px - ax)
         if abs(cross) < 1e-12:
             continue
         if sign == 0.0:
@@ -109,17 +111,26 @@ def _inside_poly(p: np.ndarray, poly: np.ndarray) -> bool:
     return True
 
 
+def _seg_point_dist_xy(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """:func:`_seg_point_dist` on plain floats (footprint_gap calls it hundreds of times)."""
+    ex, ey = bx - ax, by - ay
+    t = ((px - ax) * ex + (py - ay) * ey) / max(ex * ex + ey * ey, 1e-12)
+    t = 0.0 if t < 0.0 else 1.0 if t > 1.0 else t
+    return math.hypot(px - (ax + t * ex), py - (ay + t * ey))
+
+
 def footprint_gap(a: HouseObject, b: HouseObject) -> float:
     """Horizontal clearance between two footprints (m); 0 when they touch or overlap."""
     pa, pb = _poly(a), _poly(b)
     if any(_inside_poly(p, pb) for p in pa) or any(_inside_poly(p, pa) for p in pb):
         return 0.0
     best = math.inf
-    for P, Q in ((pa, pb), (pb, pa)):
+    for P, Q in ((pa.tolist(), pb.tolist()), (pb.tolist(), pa.tolist())):
         n = len(Q)
-        for p in P:
+        for px, py in P:
             for i in range(n):
-                best = min(best, _seg_point_dist(p, Q[i], Q[(i + 1) % n]))
+                (ax, ay), (bx, by) = Q[i], Q[(i + 1) % n]
+                best = min(best, _seg_point_dist_xy(px, py, ax, ay, bx, by))
     return best
 
 
