@@ -154,8 +154,10 @@ def cmd_episodes_gen(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from .core.types import HouseRef
+    from .perception.parser import RuleBasedParser
     from .sim.episodes import generate_episodes, save_episodes
 
+    parse = RuleBasedParser().parse  # every instruction is read back before it is written
     houses = _expand_houses(args.houses)
     if not houses:
         raise SapNavError("--houses: give at least one seed, seed range (0-9) or house file")
@@ -163,7 +165,9 @@ def cmd_episodes_gen(args: argparse.Namespace) -> int:
     for item in tqdm(houses, desc="houses", unit="house", disable=args.quiet):
         house, seed, path = _load_house(item)
         ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
-        episodes.extend(generate_episodes(house, args.per_level, seed=args.seed, house_ref=ref))
+        episodes.extend(
+            generate_episodes(house, args.per_level, seed=args.seed, house_ref=ref, parser=parse)
+        )
     out = save_episodes(episodes, args.out)
     counts: dict[str, int] = {}
     for e in episodes:
@@ -270,7 +274,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     house, seed, path = _load_house(args.house)
     ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
     if args.instruction:
-        goal = RuleBasedParser().parse(args.instruction)  # reference parse for the metrics
+        parser = RuleBasedParser()
+        goal = parser.parse(args.instruction)  # reference parse for the metrics
         start = Pose(x=args.start[0], y=args.start[1], yaw=args.start[2]) if args.start else None
         try:
             episode = episode_for_goal(
@@ -281,13 +286,20 @@ def cmd_run(args: argparse.Namespace) -> int:
                 house_ref=ref,
                 config=cfg,
                 start=start,
+                parser=parser.parse,
             )
         except ValueError as exc:
             raise SapNavError(str(exc)) from exc
     else:
         level = Granularity(args.granularity)
         episodes = generate_episodes(
-            house, 1, seed=args.seed, house_ref=ref, config=cfg, levels=(level,)
+            house,
+            1,
+            seed=args.seed,
+            house_ref=ref,
+            config=cfg,
+            levels=(level,),
+            parser=RuleBasedParser().parse,
         )
         if not episodes:
             raise SapNavError(
@@ -616,17 +628,30 @@ def cmd_sim_serve(args: argparse.Namespace) -> int:
     house, seed, path = _load_house(args.house)
     ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
     if args.instruction:
-        goal = RuleBasedParser().parse(args.instruction)
+        parser = RuleBasedParser()
+        goal = parser.parse(args.instruction)
         try:
             episode = episode_for_goal(
-                house, args.instruction, goal, seed=args.seed, house_ref=ref, config=cfg
+                house,
+                args.instruction,
+                goal,
+                seed=args.seed,
+                house_ref=ref,
+                config=cfg,
+                parser=parser.parse,
             )
         except ValueError as exc:
             raise SapNavError(str(exc)) from exc
     else:
         level = Granularity(args.granularity)
         found = generate_episodes(
-            house, 1, seed=args.seed, house_ref=ref, config=cfg, levels=(level,)
+            house,
+            1,
+            seed=args.seed,
+            house_ref=ref,
+            config=cfg,
+            levels=(level,),
+            parser=RuleBasedParser().parse,
         )
         if not found:
             raise SapNavError(f"house {house.name} has no {level.value}-level episode")

@@ -158,13 +158,20 @@ def generate_missions(
     first drawn episode; later subtasks start where the previous one ends (at run time).
     Raises ``SapNavError`` when the house offers no goal at all.
     """
+    from ..perception.parser import RuleBasedParser
     from ..sim.episodes import generate_episodes
 
     if n < 1 or length < 1:
         raise SapNavError(f"generate_missions: n and length must be >= 1 (got {n}, {length})")
     cfg = config or SapNavConfig()
     pool = generate_episodes(
-        house, max(2, length), seed=seed, house_ref=house_ref, config=cfg, levels=levels
+        house,
+        max(2, length),
+        seed=seed,
+        house_ref=house_ref,
+        config=cfg,
+        levels=levels,
+        parser=RuleBasedParser().parse,
     )
     if not pool:
         raise SapNavError(f"house {getattr(house, 'name', '?')} has no episode to build missions")

@@ -129,9 +129,11 @@ def get_suite(name: str) -> Suite:
 
 def generate_suite_episodes(suite: Suite, base: SapNavConfig | None = None) -> list[Episode]:
     """Generate ``suite``'s episodes (deterministic: same suite, same episodes, same order)."""
+    from ..perception.parser import RuleBasedParser
     from ..sim.generator import generate_house
 
     cfg = suite.config(base)
+    parse = RuleBasedParser().parse  # every instruction is read back before it is kept
     episodes: list[Episode] = []
     for seed in suite.house_seeds:
         house = generate_house(seed)
@@ -141,6 +143,7 @@ def generate_suite_episodes(suite: Suite, base: SapNavConfig | None = None) -> l
             seed=suite.house_episode_seed(seed),
             house_ref=HouseRef(seed=seed),
             config=cfg,
+            parser=parse,
         )
         if len(made) < suite.per_level * len(Granularity):
             log.warning(

@@ -526,7 +526,11 @@ _FRONTED = frozenset(
 )  # fmt: skip
 """Furniture with a front a person reads left / right / in front of / behind from."""
 _SEATS = frozenset({"sofa", "armchair", "chair", "office chair", "bench", "stool"})
-_FACED = frozenset({"tv", "fireplace", "tv stand", "desk", "piano", "computer", "sofa", "bed"})
+_FACED = frozenset(
+    {"tv", "fireplace", "tv stand", "desk", "piano", "computer", "sofa", "armchair", "bed",
+     "coffee table", "dining table", "kitchen island", "counter"}
+)  # fmt: skip
+"""What a seat is said to face (a chair facing the dining table, an armchair facing the tv)."""
 _BEDS = frozenset({"bed"})
 
 
@@ -1023,8 +1027,7 @@ def _region_goals(
         if len(rooms) < 2:
             continue
         contents = {
-            r.id: [o for o in truth.room_objects(r.id) if truth.room_type_of(o) == t]
-            for r in rooms
+            r.id: [o for o in truth.room_objects(r.id) if truth.room_type_of(o) == t] for r in rooms
         }
         for room in rooms:
             siblings = [r for r in rooms if r.id != room.id]

@@ -489,6 +489,28 @@ def test_dev_suite_instructions_parse_exactly_as_before() -> None:
         ]
 
 
+def _first_generator_form(e: Episode) -> bool:
+    """Whether the first generator could have written ``e``'s instruction: no relation but
+    "near" (regions: none). Since issue 14 the generator also writes "the black cabinet at the
+    foot of the bed" and "... that has a lamp beside the bed", which the first parser never
+    read; those are checked against the generator's own goal instead."""
+    rel_kinds = {r.relation for r in e.goal.relations}
+    region_rels = e.info.get("region_has", {}).get("relations")
+    near_only = all(" near the " in e.instruction for _ in e.goal.relations)
+    return rel_kinds <= {"near"} and near_only and not region_rels
+
+
+def _check_generated(e: Episode, legacy: LegacyParser) -> bool:
+    from sapnav_bt.sim.episodes import goal_meaning
+
+    new = P.parse(e.instruction)
+    if _first_generator_form(e):
+        _same_for_the_agent(legacy.parse(e.instruction), new)
+        return True
+    assert goal_meaning(new) == goal_meaning(e.goal), e.instruction
+    return False
+
+
 @pytest.mark.slow
 def test_generated_instructions_over_many_seeds_parse_exactly_as_before() -> None:
     from sapnav_bt.sim.episodes import generate_episodes
@@ -499,9 +521,8 @@ def test_generated_instructions_over_many_seeds_parse_exactly_as_before() -> Non
     for seed in range(300, 312):
         house = generate_house(seed)
         for e in generate_episodes(house, 4, seed=seed, house_ref=HouseRef(seed=seed)):
-            _same_for_the_agent(legacy.parse(e.instruction), P.parse(e.instruction))
-            n += 1
-    assert n >= 150
+            n += _check_generated(e, legacy)
+    assert n >= 120
 
 
 def test_the_dev_suite_itself_parses_exactly_as_before() -> None:
@@ -522,7 +543,7 @@ def test_the_dev_suite_itself_parses_exactly_as_before() -> None:
             config=cfg,
         )
         for e in eps:
-            _same_for_the_agent(legacy.parse(e.instruction), P.parse(e.instruction))
+            _check_generated(e, legacy)
 
 
 def test_out_of_vocabulary_target_in_the_simulator_is_a_clear_error() -> None:
