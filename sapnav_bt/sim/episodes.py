@@ -894,6 +894,9 @@ def generate_episodes(
     for level in levels:
         candidates = makers[level](scene, rng, parser)
         candidates = [candidates[i] for i in rng.permutation(len(candidates))]
+        if level in (Granularity.INSTANCE, Granularity.REGION):
+            p_plain = P_ATTRIBUTES_ONLY if level == Granularity.INSTANCE else 1 - P_REGION_RELATION
+            candidates = _spread_kinds(candidates, rng, p_plain)
         made = 0
         seen: set[str] = set()
         for goal, instruction, targets, info in candidates:
@@ -932,6 +935,40 @@ def generate_episodes(
 
 
 _Cand = tuple[Goal, str, list[str], dict[str, Any]]
+
+
+def _cand_kind(cand: _Cand) -> str:
+    """The relation kind a candidate's description states ("" for none)."""
+    goal, _, _, info = cand
+    if goal.relations:
+        return goal.relations[0].relation
+    rels = info.get("region_has", {}).get("relations")
+    return str(rels[0]["relation"]) if rels else ""
+
+
+def _spread_kinds(cands: list[_Cand], rng: np.random.Generator, p_plain: float) -> list[_Cand]:
+    """``cands`` reordered so that the first ones a level takes use every relation kind
+    available in turn (a description without a relation with probability ``p_plain`` per
+    place): rare kinds (a chair facing the tv, a box at the foot of the bed) get emitted."""
+    groups: dict[str, list[_Cand]] = {}
+    for c in cands:
+        groups.setdefault(_cand_kind(c), []).append(c)
+    plain = groups.pop("", [])
+    kinds = [k for k in sorted(groups)]
+    kinds = [kinds[i] for i in rng.permutation(len(kinds))]
+    out: list[_Cand] = []
+    turn = 0
+    while plain or kinds:
+        if plain and (not kinds or rng.random() < p_plain):
+            out.append(plain.pop(0))
+            continue
+        k = kinds[turn % len(kinds)]
+        out.append(groups[k].pop(0))
+        if groups[k]:
+            turn += 1
+        else:
+            kinds.remove(k)
+    return out
 
 
 def _by_category(scene: _Scene) -> dict[str, list[HouseObject]]:
