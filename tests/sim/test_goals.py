@@ -37,6 +37,7 @@ from sapnav_bt.sim.episodes import (
 )
 from sapnav_bt.sim.generator import generate_house
 from sapnav_bt.sim.house import Area, House, HouseObject, Room, save_house
+from sapnav_bt.sim.relations import relation_holds
 
 P = RuleBasedParser()
 
@@ -192,12 +193,22 @@ def test_between_needs_two_different_anchors_either_side() -> None:
 
 
 def test_anchors_are_in_the_targets_room() -> None:
-    h = _bedrooms()
-    # cab_side stands beside bed_b in bed_2; nothing in bed_1 is an anchor for it
-    goal = _goal("cabinet", relations=(_rel("beside", "bed"),))
-    assert "cab_side" in matching_targets(h, goal)
-    moved = h.model_copy(update={"objects": [o for o in h.objects if o.id != "bed_b"]})
-    assert "cab_side" not in matching_targets(moved, goal)
+    """A lamp 0.3 m from a bed on the other side of a wall is not "beside the bed"."""
+    rooms = [
+        Room(id="a", areas=[Area(type="bedroom", rects=[(0.0, 0.0, 3.0, 3.0)])]),
+        Room(id="b", areas=[Area(type="office", rects=[(3.0, 0.0, 6.0, 3.0)])]),
+    ]
+    objs = [
+        _obj("lamp_a", "lamp", 2.8, 1.5, room="a", width=0.3, depth=0.3),
+        _obj("bed_b", "bed", 4.1, 1.5, room="b", width=1.6, depth=1.6, top=0.5),
+        _obj("lamp_b", "lamp", 5.6, 1.5, room="b", width=0.3, depth=0.3),
+    ]
+    h = House(name="wall", rooms=rooms, objects=objs)
+    beside_bed = _goal("lamp", relations=(_rel("beside", "bed"),))
+    near_bed = _goal("lamp", relations=(_rel("near", "bed"),))
+    assert relation_holds("beside", h.object("lamp_a"), [h.object("bed_b")])  # geometry alone
+    assert matching_targets(h, beside_bed) == []
+    assert matching_targets(h, near_bed) == ["lamp_b"]
 
 
 def test_the_flat_mirror_agrees_with_the_structured_relation() -> None:
@@ -232,6 +243,33 @@ def test_old_goals_without_relations_keep_the_centre_distance_near() -> None:
     assert "cab_foot" not in matching_targets(h, old)
     new = _goal("cabinet", near_bed, relations=(_rel("near", "bed"),))
     assert "cab_foot" in matching_targets(h, new)
+
+
+def test_old_near_goals_match_what_the_first_generator_matched() -> None:
+    """The first generator's definition (copied here): an instance of the category whose
+    centre is within 1.5 m of another object of the reference category, anywhere."""
+    import math
+
+    house = generate_house(5)
+    cats = sorted({o.category for o in house.objects})
+    n = 0
+    for cat in cats:
+        for ref in cats:
+            if ref == cat:
+                continue
+            attr = AttributeSpec(kind="relation", value=ref, relation="near")
+            old = [
+                o.id
+                for o in house.objects
+                if o.category == cat
+                and any(
+                    r.category == ref and r.id != o.id and math.hypot(o.x - r.x, o.y - r.y) <= 1.5
+                    for r in house.objects
+                )
+            ]
+            assert matching_targets(house, _goal(cat, attr)) == old, (cat, ref)
+            n += bool(old)
+    assert n >= 20
 
 
 def test_recorded_dev_episodes_still_mean_their_targets() -> None:
