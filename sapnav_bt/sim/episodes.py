@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..core.config import SapNavConfig
+from ..core.config import CameraConfig, SapNavConfig
 from ..core.errors import EpisodeFileError
 from ..core.records import (
     confine_house_paths,
@@ -40,6 +40,7 @@ from ..core.types import AttributeSpec, Episode, Goal, Granularity, HouseRef, Po
 from .house import House, HouseObject
 from .navgrid import NavGrid
 from .raster import WorldRaster, rasterize_cached
+from .visibility import MIN_VIEW_PIXELS, surface_samples, visible_pixels
 
 log = logging.getLogger(__name__)
 
@@ -123,33 +124,6 @@ def matching_targets(house: House, goal: Goal, region: RegionSpec | None = None)
 # -- view points -------------------------------------------------------------------------
 
 
-def _line_of_sight(
-    raster: WorldRaster,
-    x0: npt.NDArray[np.float64],
-    y0: npt.NDArray[np.float64],
-    x1: float,
-    y1: float,
-    height: float,
-    target_iid: int,
-) -> npt.NDArray[np.bool_]:
-    """For each start point: is the straight line to (x1, y1) clear at ``height``?
-
-    Cells of the target itself and columns lower than ``height`` do not block.
-    """
-    n_samples = max(2, math.ceil(np.max(np.hypot(x1 - x0, y1 - y0)) / 0.025))
-    t = np.linspace(0.0, 1.0, n_samples)[None, :]
-    xs = x0[:, None] + (x1 - x0[:, None]) * t
-    ys = y0[:, None] + (y1 - y0[:, None]) * t
-    r, c = raster.spec.world_to_cell(xs, ys)
-    r = np.clip(r, 0, raster.spec.rows - 1)
-    c = np.clip(c, 0, raster.spec.cols - 1)
-    tall = raster.top[r, c] > height
-    own = (raster.layer_id[r, c] == target_iid).any(axis=-1)
-    blocked = tall & ~own
-    clear: npt.NDArray[np.bool_] = ~blocked.any(axis=1)
-    return clear
-
-
 def view_points_for(
     raster: WorldRaster,
     nav: NavGrid,
@@ -157,17 +131,27 @@ def view_points_for(
     camera_height: float = 0.88,
     radius: float = VIEW_POINT_RADIUS,
     spacing: float = VIEW_POINT_SPACING,
+    min_pixels: float = MIN_VIEW_PIXELS,
+    camera: CameraConfig | None = None,
 ) -> list[tuple[float, float]]:
-    """Lattice points within ``radius`` of ``obj``'s footprint, navigable, seeing it."""
-    poly = np.asarray(obj.footprint_polygon(), dtype=np.float64)
-    x0, y0 = poly.min(axis=0) - radius
-    x1, y1 = poly.max(axis=0) + radius
+    """Lattice points within ``radius`` of ``obj``'s footprint, navigable, from which the camera
+    sees at least ``min_pixels`` of it (:func:`visible_pixels`, ray-cast against the raster).
+
+    What the camera sees is what counts: a mug on a counter above the camera shows its sides,
+    a wall-mounted object that never reached its wall shows nothing.  ``camera`` defaults to
+    the default camera at ``camera_height``; ``min_pixels`` is for a 640×480, 79° camera and is
+    scaled by ``fx·fy`` for another one.
+    """
+    parts = [np.asarray(p, dtype=np.float64) for p in obj.footprint_parts()]
+    allpts = np.concatenate(parts)
+    x0, y0 = allpts.min(axis=0) - radius
+    x1, y1 = allpts.max(axis=0) + radius
     gx = np.arange(math.floor(x0 / spacing), math.ceil(x1 / spacing) + 1) * spacing
     gy = np.arange(math.floor(y0 / spacing), math.ceil(y1 / spacing) + 1) * spacing
     mx, my = np.meshgrid(gx, gy)
     xx, yy = mx.ravel(), my.ravel()
-    # distance from each lattice point to the footprint polygon (convex)
-    d = _distance_to_polygon(xx, yy, poly)
+    # distance from each lattice point to the footprint (a union of convex parts)
+    d = np.min([_distance_to_polygon(xx, yy, p) for p in parts], axis=0)
     keep = d <= radius
     xx, yy = xx[keep], yy[keep]
     if xx.size == 0:
@@ -177,12 +161,13 @@ def view_points_for(
     if xx.size == 0:
         return []
     iid = raster.object_iid[obj.id]
-    # visible if the line to the footprint centre or to any corner is clear at camera height
-    # (for objects above camera height, at their bottom)
-    h = min(camera_height, max(obj.bottom + 0.02, (obj.bottom + obj.top) / 2.0))
-    seen = np.zeros(xx.shape, dtype=bool)
-    for tx, ty in [(obj.x, obj.y), *obj.corners()]:
-        seen |= _line_of_sight(raster, xx, yy, tx, ty, max(h, 0.0), iid)
+    samples = surface_samples(raster, iid)
+    if samples.size == 0:
+        return []
+    cam = camera if camera is not None else CameraConfig(height_m=camera_height)
+    ref = CameraConfig().intrinsics
+    scale = (cam.intrinsics.fx * cam.intrinsics.fy) / (ref.fx * ref.fy)
+    seen = visible_pixels(raster, xx, yy, samples, cam) >= min_pixels * scale
     return [
         (round(float(a), 4), round(float(b), 4)) for a, b in zip(xx[seen], yy[seen], strict=True)
     ]

@@ -37,6 +37,11 @@ Rect = tuple[float, float, float, float]
 RGB = tuple[int, int, int]
 
 HOUSE_FORMAT_VERSION = 1
+OUTSIDE = "outside"
+"""The reserved room name a door to the outside names as its second room (``rooms: [r0,
+outside]``): the door is rendered and detectable, the outside is not navigable."""
+WINDOW_CATEGORY = "window"
+"""Windows are wall-mounted objects of this category (landmarks the relations can use)."""
 
 
 class _Model(BaseModel):
@@ -170,7 +175,10 @@ class Door(_Model):
     """A doorway in a wall joining two rooms; detectable as a ``door`` object (its frame).
 
     ``axis`` is the direction the wall runs along at the door (``x`` or ``y``).  The gap spans
-    ``width`` metres centred on ``(x, y)``.  ``rooms`` are the two rooms it joins.
+    ``width`` metres centred on ``(x, y)``.  ``rooms`` are the two rooms it joins; one of them
+    may be :data:`OUTSIDE` (a door on an exterior wall).  ``state`` is ``open`` (the default:
+    a doorway) or ``closed`` (a door leaf fills the gap up to ``height``: it blocks navigation
+    and sight).
     """
 
     id: str = Field(min_length=1)
@@ -181,8 +189,19 @@ class Door(_Model):
     height: float = Field(2.05, gt=0.5, le=3.0)
     rooms: tuple[str, str]
     colour: RGB = (110, 72, 40)
+    state: Literal["open", "closed"] = "open"
 
     _c = field_validator("colour")(classmethod(lambda cls, v: _check_rgb(v)))
+
+    @property
+    def is_exterior(self) -> bool:
+        """Whether the door leads outside (one of its rooms is :data:`OUTSIDE`)."""
+        return OUTSIDE in self.rooms
+
+    @property
+    def is_open(self) -> bool:
+        """Whether the door can be walked and seen through."""
+        return self.state == "open"
 
     @property
     def normal(self) -> tuple[float, float]:
@@ -205,8 +224,15 @@ class HouseObject(_Model):
 
     The footprint is a ``width`` × ``depth`` rectangle (or ellipse when ``footprint_shape`` is
     ``round``) centred on ``(x, y)``; ``front_yaw`` is the direction its front faces; ``depth``
-    runs along the front direction.  ``supported_by`` names the object it stands on;
-    ``wall_mounted`` objects are flush with a wall.
+    runs along the front direction.  ``supported_by`` names the object it stands on
+    (on its top, or inside it: books in a bookcase, a toy in a crib); ``wall_mounted`` objects
+    are flush with a wall (windows are wall-mounted objects of category ``window``).
+
+    Optional, for what real homes have (house-format.md): ``parts`` makes the footprint a
+    union of rectangles in the object frame (an L sofa); ``colours`` / ``materials`` list every
+    colour / material of a many-coloured object (``colour`` / ``material`` is the first, the
+    one rendered); ``open_top`` hollows a container (a crib, a basket) down to that height
+    inside a one-cell rim; ``hidden`` marks a decoy the loader need not find visible.
     """
 
     id: str = Field(min_length=1)
@@ -230,6 +256,28 @@ class HouseObject(_Model):
         description="id of the object this one stands on",
     )
     wall_mounted: bool = False
+    parts: list[tuple[float, float, float, float]] | None = Field(
+        None,
+        min_length=1,
+        description="footprint as rectangles (a0, b0, a1, b1) in the object frame: a along "
+        "the front direction, b to its left, both from the centre",
+    )
+    colours: list[str] | None = Field(None, min_length=1)
+    materials: list[str] | None = Field(None, min_length=1)
+    open_top: float | None = Field(None, gt=0.0, le=3.0)
+    hidden: bool = False
+
+    @model_validator(mode="before")
+    @classmethod
+    def _firsts(cls, data: Any) -> Any:
+        """``colours: [white, blue]`` without ``colour`` means ``colour: white`` (and so for
+        materials)."""
+        if isinstance(data, dict):
+            for one, many in (("colour", "colours"), ("material", "materials")):
+                vals = data.get(many)
+                if one not in data and isinstance(vals, list) and vals:
+                    data = {**data, one: vals[0]}
+        return data
 
     @property
     def on(self) -> str | None:
@@ -274,7 +322,55 @@ class HouseObject(_Model):
     def _heights(self) -> HouseObject:
         if self.top <= self.bottom:
             raise ValueError(f"top ({self.top}) must exceed bottom ({self.bottom})")
+        voc = load_vocabulary()
+        for one, many, allowed in (
+            ("colour", self.colours, list(voc.colours)),
+            ("material", self.materials, list(voc.materials)),
+        ):
+            if many is None:
+                continue
+            for v in many:
+                if v not in allowed:
+                    raise ValueError(
+                        f"unknown {one} {v!r} in {one}s; choose from {sorted(allowed)}"
+                    )
+            if many[0] != getattr(self, one):
+                raise ValueError(
+                    f"{one} ({getattr(self, one)!r}) must be the first of {one}s ({many[0]!r})"
+                )
+        if self.parts is not None:
+            hd, hw = self.depth / 2.0 + 1e-6, self.width / 2.0 + 1e-6
+            for i, (a0, b0, a1, b1) in enumerate(self.parts):
+                if not (a1 > a0 and b1 > b0):
+                    raise ValueError(f"parts.{i} {(a0, b0, a1, b1)} must have a0 < a1, b0 < b1")
+                if a0 < -hd or a1 > hd or b0 < -hw or b1 > hw:
+                    raise ValueError(
+                        f"parts.{i} {(a0, b0, a1, b1)} leaves the depth × width box "
+                        f"({self.depth} × {self.width}) centred on the object"
+                    )
+            if self.footprint_shape != "box":
+                raise ValueError("parts make the footprint; footprint_shape must be box")
+        if self.open_top is not None and not self.bottom < self.open_top < self.top:
+            raise ValueError(
+                f"open_top ({self.open_top}) must lie between bottom ({self.bottom}) and top "
+                f"({self.top})"
+            )
+        if self.category == WINDOW_CATEGORY and not self.wall_mounted:
+            raise ValueError("a window is wall-mounted: set wall_mounted: true")
         return self
+
+    def has_attribute(self, kind: str, value: str) -> bool:
+        """Whether the object has ``value`` for attribute ``kind``: each of several colours or
+        materials counts (a white-and-blue vase is white and blue)."""
+        return value in self.attribute_values(kind)
+
+    def attribute_values(self, kind: str) -> list[str]:
+        """Every value of attribute ``kind`` (``colours`` / ``materials`` when given)."""
+        if kind == "colour" and self.colours is not None:
+            return list(self.colours)
+        if kind == "material" and self.materials is not None:
+            return list(self.materials)
+        return [self.attributes[kind]]
 
     def corners(self) -> list[tuple[float, float]]:
         """Footprint rectangle corners (counter-clockwise), world frame."""
@@ -283,8 +379,27 @@ class HouseObject(_Model):
         pts = [(hd, hw), (-hd, hw), (-hd, -hw), (hd, -hw)]
         return [(self.x + c * a - s * b, self.y + s * a + c * b) for a, b in pts]
 
+    def _to_world(self, a: float, b: float) -> tuple[float, float]:
+        c, s = math.cos(self.front_yaw), math.sin(self.front_yaw)
+        return (self.x + c * a - s * b, self.y + s * a + c * b)
+
+    def footprint_parts(self, segments: int = 16) -> list[list[tuple[float, float]]]:
+        """The footprint as convex polygons whose union it is: one (the rectangle or
+        ellipse) or, with ``parts``, one rectangle per part (an L sofa: two)."""
+        if self.parts is None:
+            return [self.footprint_polygon(segments)]
+        return [
+            [self._to_world(a, b) for a, b in ((a1, b1), (a0, b1), (a0, b0), (a1, b0))]
+            for a0, b0, a1, b1 in self.parts
+        ]
+
     def footprint_polygon(self, segments: int = 16) -> list[tuple[float, float]]:
-        """Footprint outline: the rectangle, or an ellipse inscribed in it when round."""
+        """Footprint outline: the rectangle, or an ellipse inscribed in it when round; with
+        ``parts``, their convex hull (relations measure gaps to it: the notch of an L sofa
+        counts as next to it)."""
+        if self.parts is not None:
+            pts = [p for poly in self.footprint_parts() for p in poly]
+            return _convex_hull(pts)
         if self.footprint_shape == "box":
             return self.corners()
         c, s = math.cos(self.front_yaw), math.sin(self.front_yaw)
@@ -306,11 +421,47 @@ class HouseObject(_Model):
         }
 
 
+def _convex_hull(pts: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """Counter-clockwise convex hull (monotone chain)."""
+    ps = sorted(set(pts))
+    if len(ps) <= 2:
+        return ps
+
+    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple[float, float]] = []
+    for p in ps:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple[float, float]] = []
+    for p in reversed(ps):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
 MAX_HOUSE_SPAN_M = 200.0
 """The largest house extent accepted (m): far beyond any home, far below a raster that cannot
 be allocated."""
 DOOR_WALL_TOLERANCE_M = 0.35
 """How far a door's centre may lie from the boundary of each of its two rooms (m)."""
+
+
+def _point_in_parts(o: HouseObject, x: float, y: float) -> bool:
+    """Whether a point lies in an object's footprint (any of its convex parts)."""
+    for poly in o.footprint_parts():
+        n = len(poly)
+        sides = [
+            (poly[(k + 1) % n][0] - poly[k][0]) * (y - poly[k][1])
+            - (poly[(k + 1) % n][1] - poly[k][1]) * (x - poly[k][0])
+            for k in range(n)
+        ]
+        if all(v >= -1e-9 for v in sides) or all(v <= 1e-9 for v in sides):
+            return True
+    return False
 
 
 def _distance_to_boundary(room: Room, x: float, y: float) -> float:
@@ -350,9 +501,11 @@ class House(_Model):
                     raise ValueError(f"duplicate id {item.id!r}")
                 ids.add(item.id)
         room_ids = {r.id for r in self.rooms}
+        if OUTSIDE in room_ids:
+            raise ValueError(f"{OUTSIDE!r} is reserved (a door's way out); name the room otherwise")
         for i, d in enumerate(self.doors):
             for r in d.rooms:
-                if r not in room_ids:
+                if r not in room_ids and r != OUTSIDE:
                     raise ValueError(f"doors.{i} ({d.id}): unknown room {r!r}")
             if d.rooms[0] == d.rooms[1]:
                 raise ValueError(f"doors.{i} ({d.id}): joins room {d.rooms[0]!r} to itself")
@@ -364,6 +517,14 @@ class House(_Model):
                 raise ValueError(
                     f"objects.{i} ({o.id}): supported_by names unknown object {o.on!r}"
                 )
+            if o.on is not None:
+                parent = next(p for p in self.objects if p.id == o.on)
+                if o.bottom < parent.top - 1e-6 and not _point_in_parts(parent, o.x, o.y):
+                    raise ValueError(
+                        f"objects.{i} ({o.id}) stands inside {parent.id} (bottom {o.bottom} < "
+                        f"its top {parent.top}) but its centre ({o.x}, {o.y}) is outside "
+                        f"{parent.id}'s footprint"
+                    )
             if not self.room(o.room).contains(o.x, o.y):
                 raise ValueError(
                     f"objects.{i} ({o.id}): centre ({o.x}, {o.y}) lies outside its room {o.room!r}"
@@ -396,6 +557,8 @@ class House(_Model):
                     )
         for i, d in enumerate(self.doors):
             for rid in d.rooms:
+                if rid == OUTSIDE:
+                    continue
                 gap = _distance_to_boundary(self.room(rid), d.x, d.y)
                 if gap > DOOR_WALL_TOLERANCE_M:
                     raise ValueError(
@@ -424,6 +587,8 @@ class House(_Model):
             return []
         links: dict[str, set[str]] = {r.id: set() for r in self.rooms}
         for d in self.doors:
+            if d.is_exterior or not d.is_open:  # closed doors block the way
+                continue
             links[d.rooms[0]].add(d.rooms[1])
             links[d.rooms[1]].add(d.rooms[0])
         start = self.rooms[0].id
@@ -493,7 +658,7 @@ class House(_Model):
 # -- files --------------------------------------------------------------------------------
 
 
-BOOLEAN_FIELDS = frozenset({"wall_mounted"})
+BOOLEAN_FIELDS = frozenset({"wall_mounted", "hidden"})
 """The only house-file fields whose values are booleans; anywhere else a boolean is a mistake
 (pydantic would read ``x: true`` as 1.0)."""
 
@@ -548,6 +713,16 @@ def house_from_dict(data: Any, source: str = "<dict>") -> House:
             path=source,
             field="doors",
         )
+    from .visibility import unseeable_objects  # the raster imports this module
+
+    unseen = unseeable_objects(house)
+    if unseen:
+        oid, why = unseen[0]
+        idx = next(i for i, o in enumerate(house.objects) if o.id == oid)
+        more = f" (and {len(unseen) - 1} more)" if len(unseen) > 1 else ""
+        raise HouseFileError(
+            f"{why}: no camera could ever see it{more}", path=source, field=f"objects.{idx}"
+        )
     return house
 
 
@@ -558,9 +733,29 @@ def load_house(path: str | Path) -> House:
     return house_from_dict(data, source=str(p))
 
 
+_OPTIONAL_DEFAULTS: dict[str, dict[str, Any]] = {
+    "doors": {"state": "open"},
+    "objects": {
+        "parts": None,
+        "colours": None,
+        "materials": None,
+        "open_top": None,
+        "hidden": False,
+    },
+}
+"""Fields added after format 1 was first written, left out of a saved file at their default
+so that a house without them saves exactly as before."""
+
+
 def house_to_dict(house: House) -> dict[str, Any]:
     """The house as plain data (tuples become lists)."""
-    return house.model_dump(mode="json")
+    data = house.model_dump(mode="json")
+    for group, defaults in _OPTIONAL_DEFAULTS.items():
+        for item in data.get(group, []):
+            for k, v in defaults.items():
+                if k in item and item[k] == v:
+                    del item[k]
+    return data
 
 
 def save_house(house: House, path: str | Path) -> Path:

@@ -21,11 +21,14 @@ import numpy.typing as npt
 
 from ..core.grid import GridSpec
 from ..core.vocabulary import load_vocabulary
-from .house import House
+from .house import WINDOW_CATEGORY, House, HouseObject
 
 MAX_LAYERS = 4
 FLOOR_ID = 1
 CEILING_ID = 2
+WINDOW_GLASS_COLOUR = (206, 228, 246)
+"""What a window shows (bright sky seen through the glass; the renderer has no see-through
+walls, so a window is a bright, wall-mounted panel)."""
 
 
 @dataclass(frozen=True)
@@ -144,6 +147,34 @@ def _insert(
     return clean
 
 
+def object_cells(
+    spec: GridSpec, obj: HouseObject
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+    """The cells of an object's footprint (the union of its parts; at least its centre cell)."""
+    parts = [convex_polygon_mask(spec, p) for p in obj.footprint_parts()]
+    if len(parts) == 1:
+        rr, cc = parts[0]
+    else:
+        flat = np.unique(np.concatenate([r * spec.cols + c for r, c in parts]))
+        rr, cc = np.divmod(flat, spec.cols)
+    if rr.size == 0:  # tiny object: at least its centre cell
+        r, c = spec.cell_of(obj.x, obj.y)
+        rr, cc = np.array([r]), np.array([c])
+    return rr.astype(np.int64), cc.astype(np.int64)
+
+
+def _rim(rr: npt.NDArray[np.int64], cc: npt.NDArray[np.int64]) -> npt.NDArray[np.bool_]:
+    """Which cells of a set have a 4-neighbour outside it (the rim of an open-top container)."""
+    cells = set(zip(rr.tolist(), cc.tolist(), strict=True))
+    return np.array(
+        [
+            any((r + dr, c + dc) not in cells for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0)))
+            for r, c in zip(rr.tolist(), cc.tolist(), strict=True)
+        ],
+        dtype=bool,
+    )
+
+
 def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> WorldRaster:
     """Rasterise ``house`` on a grid of ``resolution`` metres covering it plus ``margin``."""
     x0, y0, x1, y1 = house.bounds
@@ -244,7 +275,10 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
         rr, cc = convex_polygon_mask(spec, gap)
         for r, c in zip(rr.tolist(), cc.tolist(), strict=True):
             if wall_cells[r, c]:
-                stacks.pop((r, c), None)
+                wall_stack = stacks.pop((r, c), None)
+                if not door.is_open and wall_stack is not None:
+                    # a closed door: its leaf fills the gap below the lintel
+                    stacks[(r, c)] = _insert(wall_stack, 0.0, door.height, iid)
                 wall_cells[r, c] = False
                 # the doorway floor belongs to one of the joined rooms
                 if room_index[r, c] < 0:
@@ -271,15 +305,15 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
         obj = house.objects[i]
         iid = next_id + i
         object_iid[obj.id] = iid
-        instances[iid] = InstanceInfo(iid, "object", obj.id, obj.category, voc.colours[obj.colour])
-        rr, cc = convex_polygon_mask(spec, obj.footprint_polygon())
-        if rr.size == 0:  # tiny object: at least its centre cell
-            r, c = spec.cell_of(obj.x, obj.y)
-            rr, cc = np.array([r]), np.array([c])
-        for r, c in zip(rr.tolist(), cc.tolist(), strict=True):
+        colour = WINDOW_GLASS_COLOUR if obj.category == WINDOW_CATEGORY else voc.colours[obj.colour]
+        instances[iid] = InstanceInfo(iid, "object", obj.id, obj.category, colour)
+        rr, cc = object_cells(spec, obj)
+        rim = _rim(rr, cc) if obj.open_top is not None else None
+        for k, (r, c) in enumerate(zip(rr.tolist(), cc.tolist(), strict=True)):
             if obj.wall_mounted and not wall_cells[r, c]:
                 continue
-            stacks[(r, c)] = _insert(stacks.get((r, c), []), obj.bottom, obj.top, iid)
+            z_top = obj.top if rim is None or rim[k] or obj.open_top is None else obj.open_top
+            stacks[(r, c)] = _insert(stacks.get((r, c), []), obj.bottom, z_top, iid)
     next_id += len(house.objects)
 
     layer_top = np.zeros((rows, cols, MAX_LAYERS), dtype=np.float32)

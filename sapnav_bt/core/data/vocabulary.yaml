@@ -83,6 +83,8 @@ categories:
   fruit bowl: {synonyms: []}
   speaker: {synonyms: [loudspeaker]}
   door: {synonyms: [doorway, doorframe]}
+  # house structure
+  window: {synonyms: [windowpane, window pane]}
 confusable:
   - [armchair, sofa, chair]
   - [chair, office chair, stool]
