@@ -1,8 +1,8 @@
 # A hand-written house that uses every feature of house-format.md's "What real homes have":
 # a door to the outside, an open and a closed door, a window, books inside a bookcase, a toy
 # in an open-top crib, an L-shaped sofa, a vase of two colours, a mug on a counter higher than
-# the camera, and a decoy hidden inside a closed box.  tests/sim/test_house_features.py loads
-# and renders it.
+# the camera, a desk top on legs with a box under it, and a decoy hidden inside a closed box.
+# tests/sim/test_house_features.py loads and renders it.
 format_version: 1
 name: real-home
 wall_height: 2.5
@@ -68,5 +68,14 @@ objects:
   - {id: toy0, category: toy, room: r1, x: 6.5, y: 3.4, width: 0.25, depth: 0.25,
      bottom: 0.35, top: 0.55, supported_by: crib0, colour: pink, material: fabric,
      size: small, shape: round}
-  - {id: rug0, category: rug, room: r1, x: 6.5, y: 1.5, width: 1.5, depth: 1.0, top: 0.01,
+  - {id: rug0, category: rug, room: r1, x: 6.2, y: 1.5, width: 1.0, depth: 1.0, top: 0.01,
      colour: blue, material: fabric, size: medium, shape: rectangular}
+  # a desk whose top is a 4 cm slab on legs: the box under it shows, the bottle stands on it
+  - {id: desk0, category: desk, room: r1, x: 7.4, y: 1.6, width: 1.2, depth: 0.7,
+     front_yaw: 3.1416, top: 0.75, slab: 0.04, colour: white, material: wood, size: medium,
+     shape: rectangular}
+  - {id: box1, category: box, room: r1, x: 7.45, y: 1.6, width: 0.4, depth: 0.4, top: 0.3,
+     colour: orange, material: plastic, size: small, shape: square}
+  - {id: bottle0, category: bottle, room: r1, x: 7.4, y: 1.95, width: 0.08, depth: 0.08,
+     bottom: 0.75, top: 1.0, supported_by: desk0, footprint_shape: round, colour: green,
+     material: glass, size: small, shape: tall}

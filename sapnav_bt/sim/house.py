@@ -232,7 +232,8 @@ class HouseObject(_Model):
     union of rectangles in the object frame (an L sofa); ``colours`` / ``materials`` list every
     colour / material of a many-coloured object (``colour`` / ``material`` is the first, the
     one rendered); ``open_top`` hollows a container (a crib, a basket) down to that height
-    inside a one-cell rim; ``hidden`` marks a decoy the loader need not find visible.
+    inside a one-cell rim; ``slab`` makes a table a top that thick on legs, so things under
+    it show; ``hidden`` marks a decoy the loader need not find visible.
     """
 
     id: str = Field(min_length=1)
@@ -265,6 +266,9 @@ class HouseObject(_Model):
     colours: list[str] | None = Field(None, min_length=1)
     materials: list[str] | None = Field(None, min_length=1)
     open_top: float | None = Field(None, gt=0.0, le=3.0)
+    slab: float | None = Field(
+        None, gt=0.0, le=1.0, description="a top this thick on legs (a table): things under it show"
+    )
     hidden: bool = False
 
     @model_validator(mode="before")
@@ -355,6 +359,13 @@ class HouseObject(_Model):
                 f"open_top ({self.open_top}) must lie between bottom ({self.bottom}) and top "
                 f"({self.top})"
             )
+        if self.slab is not None:
+            if self.slab >= self.top - self.bottom:
+                raise ValueError(
+                    f"slab ({self.slab}) must be thinner than the object ({self.top - self.bottom})"
+                )
+            if self.parts is not None or self.open_top is not None or self.wall_mounted:
+                raise ValueError("a slab top on legs takes no parts, open_top or wall_mounted")
         if self.category == WINDOW_CATEGORY and not self.wall_mounted:
             raise ValueError("a window is wall-mounted: set wall_mounted: true")
         return self
@@ -740,6 +751,7 @@ _OPTIONAL_DEFAULTS: dict[str, dict[str, Any]] = {
         "colours": None,
         "materials": None,
         "open_top": None,
+        "slab": None,
         "hidden": False,
     },
 }

@@ -68,6 +68,8 @@ class NavGrid:
         spec = raster.spec
         res = spec.resolution
         free = (raster.room_index >= 0) & (raster.top < obstacle_min_height)
+        if raster.overhang is not None:  # a table top on legs: its footprint is an obstacle
+            free &= raster.overhang.top < obstacle_min_height
         edt = ndimage.distance_transform_edt(free)
         clearance = np.where(free, np.maximum(edt * res - 0.5 * res, 0.0), 0.0).astype(np.float32)
         navigable = clearance > agent_radius

@@ -43,6 +43,26 @@ class InstanceInfo:
 
 
 @dataclass(frozen=True)
+class Overhang:
+    """What stands above open space: the slab tops of tables on legs and what rests on them.
+
+    The main layers are floor-standing columns, which cannot hold a gap under a table top, so
+    slabs live in a second set of columns over the same grid: ``layer_top`` / ``layer_id`` /
+    ``top`` as in :class:`WorldRaster` (columns drawn from the floor), of which only what lies
+    at or above ``floor`` (the slab's underside, per cell; ``inf`` where there is no slab) is
+    solid.  ``lift[iid]`` is the underside of instance ``iid``'s slab (0 for what rests on
+    one, ``inf`` for anything not in these columns): the renderer draws this second set and
+    keeps a pixel where it is nearer and its hit is at or above its instance's ``lift``.
+    """
+
+    layer_top: npt.NDArray[np.float32]
+    layer_id: npt.NDArray[np.int32]
+    top: npt.NDArray[np.float32]
+    floor: npt.NDArray[np.float32]
+    lift: npt.NDArray[np.float32]
+
+
+@dataclass(frozen=True)
 class WorldRaster:
     """A house on a grid.
 
@@ -65,6 +85,7 @@ class WorldRaster:
     room_wall_colours: npt.NDArray[np.uint8]
     object_iid: dict[str, int]
     door_iid: dict[str, int]
+    overhang: Overhang | None = None
 
     @property
     def n_layers(self) -> npt.NDArray[np.int8]:
@@ -173,6 +194,59 @@ def _rim(rr: npt.NDArray[np.int64], cc: npt.NDArray[np.int64]) -> npt.NDArray[np
         ],
         dtype=bool,
     )
+
+
+def _layers(
+    stacks: dict[tuple[int, int], list[tuple[float, int]]], rows: int, cols: int
+) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.int32]]:
+    """Per-cell stacks as ``(layer_top, layer_id)`` arrays (unused layers repeat the last)."""
+    layer_top = np.zeros((rows, cols, MAX_LAYERS), dtype=np.float32)
+    layer_id = np.zeros((rows, cols, MAX_LAYERS), dtype=np.int32)
+    for (r, c), stack in stacks.items():
+        if len(stack) > MAX_LAYERS:  # keep the lowest layers, merge the rest into the last
+            stack = [*stack[: MAX_LAYERS - 1], (stack[-1][0], stack[MAX_LAYERS - 1][1])]
+        for k, (t, owner) in enumerate(stack):
+            layer_top[r, c, k] = t
+            layer_id[r, c, k] = owner
+        for k in range(len(stack), MAX_LAYERS):
+            layer_top[r, c, k] = stack[-1][0]
+            layer_id[r, c, k] = stack[-1][1]
+    return layer_top, layer_id
+
+
+def _over_slab(house: House) -> set[str]:
+    """Ids of the objects resting on a slab table, directly or on something resting on one
+    (they go into the overhang columns with it)."""
+    by_id = {o.id: o for o in house.objects}
+    memo: dict[str, bool] = {}
+
+    def over(o: HouseObject) -> bool:
+        if o.id not in memo:
+            memo[o.id] = False  # cycles are refused by the house model; be safe anyway
+            p = by_id.get(o.on) if o.on is not None else None
+            memo[o.id] = (
+                p is not None and o.bottom >= p.top - 1e-6 and (p.slab is not None or over(p))
+            )
+        return memo[o.id]
+
+    return {o.id for o in house.objects if over(o)}
+
+
+LEG_M = 0.05
+"""Side of a table leg under a slab (one raster cell at the default resolution)."""
+
+
+def _leg_cells(spec: GridSpec, obj: HouseObject) -> list[tuple[int, int]]:
+    """Cells of the legs under a slab: one inside each corner of a box, the centre of a round
+    footprint."""
+    if obj.footprint_shape == "round":
+        return [spec.cell_of(obj.x, obj.y)]
+    c, s = math.cos(obj.front_yaw), math.sin(obj.front_yaw)
+    hd, hw = obj.depth / 2.0 - LEG_M / 2.0, obj.width / 2.0 - LEG_M / 2.0
+    out = []
+    for a, b in ((hd, hw), (-hd, hw), (-hd, -hw), (hd, -hw)):
+        out.append(spec.cell_of(obj.x + c * a - s * b, obj.y + s * a + c * b))
+    return out
 
 
 def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> WorldRaster:
@@ -296,6 +370,10 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
                     stacks[(r, c)] = _insert(stacks[(r, c)], 0.0, door.height, iid)
 
     object_iid: dict[str, int] = {}
+    over_ids = _over_slab(house)
+    over_stacks: dict[tuple[int, int], list[tuple[float, int]]] = {}
+    slab_floor: dict[tuple[int, int], float] = {}
+    lift: dict[int, float] = {}
     # floor-standing first, then stacked objects parent-before-child, then wall-mounted
     order = sorted(
         range(len(house.objects)),
@@ -308,6 +386,17 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
         colour = WINDOW_GLASS_COLOUR if obj.category == WINDOW_CATEGORY else voc.colours[obj.colour]
         instances[iid] = InstanceInfo(iid, "object", obj.id, obj.category, colour)
         rr, cc = object_cells(spec, obj)
+        if obj.slab is not None or obj.id in over_ids:
+            under = obj.top - obj.slab if obj.slab is not None else 0.0
+            lift[iid] = under
+            for r, c in zip(rr.tolist(), cc.tolist(), strict=True):
+                over_stacks[(r, c)] = _insert(over_stacks.get((r, c), []), obj.bottom, obj.top, iid)
+                if obj.slab is not None:
+                    slab_floor[(r, c)] = min(slab_floor.get((r, c), math.inf), under)
+            if obj.slab is not None:
+                for r, c in _leg_cells(spec, obj):
+                    stacks[(r, c)] = _insert(stacks.get((r, c), []), obj.bottom, under, iid)
+            continue
         rim = _rim(rr, cc) if obj.open_top is not None else None
         for k, (r, c) in enumerate(zip(rr.tolist(), cc.tolist(), strict=True)):
             if obj.wall_mounted and not wall_cells[r, c]:
@@ -316,18 +405,18 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
             stacks[(r, c)] = _insert(stacks.get((r, c), []), obj.bottom, z_top, iid)
     next_id += len(house.objects)
 
-    layer_top = np.zeros((rows, cols, MAX_LAYERS), dtype=np.float32)
-    layer_id = np.zeros((rows, cols, MAX_LAYERS), dtype=np.int32)
-    for (r, c), stack in stacks.items():
-        if len(stack) > MAX_LAYERS:  # keep the lowest layers, merge the rest into the last
-            stack = [*stack[: MAX_LAYERS - 1], (stack[-1][0], stack[MAX_LAYERS - 1][1])]
-        for k, (t, owner) in enumerate(stack):
-            layer_top[r, c, k] = t
-            layer_id[r, c, k] = owner
-        for k in range(len(stack), MAX_LAYERS):
-            layer_top[r, c, k] = stack[-1][0]
-            layer_id[r, c, k] = stack[-1][1]
+    layer_top, layer_id = _layers(stacks, rows, cols)
     top = layer_top[:, :, -1].copy()
+    overhang = None
+    if over_stacks:
+        o_top, o_id = _layers(over_stacks, rows, cols)
+        o_floor = np.full((rows, cols), np.inf, dtype=np.float32)
+        for (r, c), z in slab_floor.items():
+            o_floor[r, c] = z
+        o_lift = np.full(next_id, np.inf, dtype=np.float32)
+        for iid, z in lift.items():
+            o_lift[iid] = z
+        overhang = Overhang(o_top, o_id, o_top[:, :, -1].copy(), o_floor, o_lift)
 
     colours = np.zeros((next_id, 3), dtype=np.uint8)
     for iid, info in instances.items():
@@ -348,6 +437,7 @@ def rasterize(house: House, resolution: float = 0.05, margin: float = 0.5) -> Wo
         room_wall_colours=wall_c,
         object_iid=object_iid,
         door_iid=door_iid,
+        overhang=overhang,
     )
 
 

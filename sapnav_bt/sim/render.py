@@ -16,6 +16,12 @@ translates and gathers.  Marching is done in chunks of samples and stops per col
 row of that column is resolved (a full-height wall ends a column), so cost follows what is
 visible rather than ``render_range``.  Memory is bounded by a few ``samples × width`` buffers.
 
+Tables whose top is a slab on legs (``WorldRaster.overhang``) are drawn by a second renderer
+over the slab columns; a pixel takes that render where it is nearer and hits the slab (or what
+rests on it) at or above the slab's underside, so what stands under a table shows through.  A
+ray that passes under one slab and would meet another slab behind it sees the first pass
+instead (one slab deep).  Houses without slabs render exactly as before, at the same cost.
+
 Depth follows Habitat: z-depth (distance along the optical axis) clipped with ``np.clip`` to
 ``[min_depth, max_depth]``; ``depth_raw`` is unclipped (``inf`` where nothing was hit within
 ``render_range``).  A ``Renderer`` keeps scratch buffers and is not thread-safe.
@@ -23,6 +29,7 @@ Depth follows Habitat: z-depth (distance along the optical axis) clipped with ``
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from dataclasses import dataclass
@@ -268,6 +275,18 @@ class Renderer:
         self._buf_b = np.empty((_CHUNK, W), dtype=np.float32)
         self._table = np.empty((H + 1, W), dtype=np.int64)
         self._vcol = np.arange(W, dtype=np.int64)
+        # slab tops on legs: a second renderer over the overhang columns (see module doc)
+        self._over: Renderer | None = None
+        self._lift = np.zeros(0, dtype=np.float32)
+        ov = raster.overhang
+        if ov is not None:
+            sub = dataclasses.replace(
+                raster, layer_top=ov.layer_top, layer_id=ov.layer_id, top=ov.top, overhang=None
+            )
+            self._over = Renderer(sub, camera, render_range)
+            lift = np.full(max(n_ids, ov.lift.size), np.inf, dtype=np.float32)
+            lift[: ov.lift.size] = ov.lift
+            self._lift = lift
         logger.debug(
             "Renderer %dx%d, %d samples of %.3f m up to %.1f m",
             W,
@@ -366,6 +385,53 @@ class Renderer:
     # ------------------------------------------------------------------------------------
     def render(self, pose: Pose) -> RenderOutput:
         """Render RGB, depth and instance ids seen from ``pose``."""
+        out = self._render_columns(pose)
+        if self._over is None:
+            return out
+        up = self._over._render_columns(pose)
+        with np.errstate(invalid="ignore", over="ignore"):
+            z_hit = self.h_cam + self._slope * up.depth_raw
+            use = (
+                np.isfinite(up.depth_raw)
+                & (z_hit >= self._lift[up.instance] - 1e-3)
+                & (up.depth_raw <= out.depth_raw)
+            )
+        inst = np.where(use, up.instance, out.instance).astype(np.int32)
+        return RenderOutput(
+            rgb=np.where(use[:, :, None], up.rgb, out.rgb),
+            depth=np.where(use, up.depth, out.depth).astype(np.float32),
+            depth_raw=np.where(use, up.depth_raw, out.depth_raw).astype(np.float32),
+            instance=inst,
+            stats=self._image_stats(inst),
+        )
+
+    def _image_stats(self, inst: I32) -> FrameStats:
+        """:class:`FrameStats` read off a whole instance image (for composed frames)."""
+        H = self.height
+        start = np.ones(inst.shape, dtype=bool)
+        start[1:] = inst[1:] != inst[:-1]
+        uu, rr = np.nonzero(start.T)  # sorted by column, then row
+        end = np.empty_like(rr)
+        end[:-1] = rr[1:]
+        end[-1] = H
+        last = np.ones(rr.size, dtype=bool)
+        last[:-1] = uu[1:] != uu[:-1]
+        end[last] = H
+        ids = inst[rr, uu].astype(np.int64)
+        n = max(int(self.raster.instance_colours.shape[0]), int(ids.max()) + 1)
+        pixels = np.bincount(inst.ravel().astype(np.int64), minlength=n).astype(np.int64)
+        on_floor = rr[ids == FLOOR_ID]
+        return FrameStats(
+            pixels=pixels,
+            floor_row=int(on_floor.min()) if on_floor.size else H,
+            run_u=uu.astype(np.int64),
+            run_r0=rr.astype(np.int64),
+            run_r1=end.astype(np.int64),
+            run_id=ids,
+        )
+
+    def _render_columns(self, pose: Pose) -> RenderOutput:
+        """Render the floor-standing columns of this renderer's raster."""
         px, py, yaw = float(pose.x), float(pose.y), float(pose.yaw)
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(yaw)):
             raise SimulationError(f"cannot render from a non-finite pose ({px}, {py}, {yaw})")

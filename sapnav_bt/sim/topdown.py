@@ -195,12 +195,12 @@ class TopdownCanvas:
             self.use("door")
         iid_colour = self.raster.instance_colours
         for obj in sorted(house.objects, key=lambda o: (o.bottom, o.wall_mounted)):
-            pts = self.poly(obj.footprint_polygon())
+            polys = [self.poly(p) for p in obj.footprint_parts()]  # an L sofa: two parts
             colour = tuple(int(c) for c in iid_colour[self.raster.object_iid[obj.id]])
-            cv2.fillPoly(body, [pts], colour)
+            cv2.fillPoly(body, polys, colour)
             hit = obj.id in highlight
             cv2.polylines(
-                body, [pts], True, _HIGHLIGHT if hit else _OUTLINE, 3 if hit else 1, cv2.LINE_AA
+                body, polys, True, _HIGHLIGHT if hit else _OUTLINE, 3 if hit else 1, cv2.LINE_AA
             )
             if hit:
                 self.use("target")

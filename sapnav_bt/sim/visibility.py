@@ -55,30 +55,66 @@ def segments_clear(
     y0, sy = np.clip(y0, lo_y, hi_y), np.clip(sy, lo_y, hi_y)
     dx, dy, dz = sx - x0, sy - y0, sz - z0
     length = np.hypot(dx, dy)
+    inv_len = 1.0 / np.maximum(length, 1e-9)
     n = max(2, math.ceil(float(length.max(initial=0.0)) / st))
     clear = np.ones(x0.shape, dtype=bool)
-    live = np.arange(x0.size)
-    top = raster.top
+    cols = spec.cols
+    top = raster.top.ravel()
+    ov = raster.overhang
+    o_floor = ov.floor.ravel() if ov is not None else None
+    o_top = ov.top.ravel() if ov is not None else None
     inv_res = 1.0 / spec.resolution
-    ox, oy = spec.origin_x, spec.origin_y
-    lx0, ly0, ldx, ldy, ldz = x0, y0, dx, dy, dz
+    # in cell units from the grid origin: a sample's cell is the floor of its coordinates
+    gx, gy = (x0 - spec.origin_x) * inv_res, (y0 - spec.origin_y) * inv_res
+    gdx, gdy = dx * inv_res, dy * inv_res
+    live = np.arange(x0.size)
+    lgx, lgy, lgdx, lgdy, ldz, linv = gx, gy, gdx, gdy, dz, inv_len
+    # samples every ``st`` metres along each segment, from the first step to just short of
+    # its end; a segment leaves the march when it is blocked or reaches its end
     for k in range(1, n):
-        t = k / n
-        c = ((lx0 + ldx * t - ox) * inv_res).astype(np.int64)
-        r = ((ly0 + ldy * t - oy) * inv_res).astype(np.int64)
-        ok = top[r, c] <= z0 + ldz * t
-        if not ok.all():
-            clear[live[~ok]] = False
-            live = live[ok]
+        t = (k * st) * linv
+        going = t < 1.0 - 1e-9
+        if not going.all():
+            live, t = live[going], t[going]
             if live.size == 0:
                 break
-            lx0, ly0, ldx, ldy, ldz = x0[live], y0[live], dx[live], dy[live], dz[live]
+            lgx, lgy, lgdx, lgdy, ldz, linv = (
+                lgx[going],
+                lgy[going],
+                lgdx[going],
+                lgdy[going],
+                ldz[going],
+                linv[going],
+            )
+        flat = (lgy + lgdy * t).astype(np.int64) * cols + (lgx + lgdx * t).astype(np.int64)
+        z = z0 + ldz * t
+        ok = top.take(flat) <= z
+        if o_floor is not None and o_top is not None:
+            # under a slab is open, the slab solid; a slab is thin, so test the height span
+            # since the previous sample, not the sample alone
+            za = z - ldz * (st * linv)
+            ok &= ~(
+                (o_floor.take(flat) <= np.maximum(z, za)) & (np.minimum(z, za) < o_top.take(flat))
+            )
+        if not ok.all():
+            clear[live[~ok]] = False
+            live, lgx, lgy, lgdx, lgdy, ldz, linv = (
+                live[ok],
+                lgx[ok],
+                lgy[ok],
+                lgdx[ok],
+                lgdy[ok],
+                ldz[ok],
+                linv[ok],
+            )
+            if live.size == 0:
+                break
     return clear
 
 
 SIDE_SAMPLE_M = 0.15
 """Vertical spacing of the surface samples on an object's side faces (m)."""
-MAX_SURFACE_SAMPLES = 40
+MAX_SURFACE_SAMPLES = 24
 """At most this many surface samples per object are ray-cast (evenly strided, weighted by the
 area they stand for): bounds the cost of a view point search for a large bed or sofa."""
 MIN_VIEW_PIXELS = 30.0
@@ -133,17 +169,49 @@ def all_surface_samples(raster: WorldRaster, iid: int) -> SurfaceSamples:
     A layer of a cell is ``[previous layer top, layer top]``; columns are solid from the floor,
     so a face is exposed exactly where nothing stands in front of it in the raster.  An object
     whose every layer is covered (inside a closed box, a wall-mounted object off its wall that
-    never reached the raster) has no samples.
+    never reached the raster) has no samples.  A slab table's top and what rests on it are
+    sampled in the overhang columns, above the slab's underside.
     """
-    r0, c0, r1, c1 = _instance_window(raster, iid)
-    lt = raster.layer_top[r0:r1, c0:c1]
-    lid = raster.layer_id[r0:r1, c0:c1]
-    own = (lid == iid) & (raster.top[r0:r1, c0:c1] > 0)[:, :, None]
+    win = _instance_window(raster, iid)
+    parts = [_exposed(raster, raster.layer_top, raster.layer_id, raster.top, None, iid, win)]
+    ov = raster.overhang
+    if ov is not None and math.isfinite(float(ov.lift[iid]) if iid < ov.lift.size else math.inf):
+        parts.append(_exposed(raster, ov.layer_top, ov.layer_id, ov.top, ov.floor, iid, win))
+    parts = [p for p in parts if p.size]
+    if len(parts) == 1:
+        return parts[0]
+    if not parts:
+        e = np.zeros(0, dtype=np.float64)
+        return SurfaceSamples(e, e, e, e, e, e, e)
+    return SurfaceSamples(
+        *(
+            np.concatenate([getattr(p, f) for p in parts])
+            for f in ("x", "y", "z", "nx", "ny", "nz", "area")
+        )
+    )
+
+
+def _exposed(
+    raster: WorldRaster,
+    layer_top: npt.NDArray[np.float32],
+    layer_id: npt.NDArray[np.int32],
+    col_top: npt.NDArray[np.float32],
+    floor: npt.NDArray[np.float32] | None,
+    iid: int,
+    window: tuple[int, int, int, int],
+) -> SurfaceSamples:
+    """:func:`all_surface_samples` over one set of columns, within ``window``; with ``floor``
+    (the overhang's slab undersides) nothing below a cell's floor is exposed."""
+    r0, c0, r1, c1 = window
+    lt = layer_top[r0:r1, c0:c1]
+    lid = layer_id[r0:r1, c0:c1]
+    own = (lid == iid) & (col_top[r0:r1, c0:c1] > 0)[:, :, None]
     prev = np.concatenate([np.zeros((*lt.shape[:2], 1), lt.dtype), lt[:, :, :-1]], axis=2)
     own &= lt > prev + 1e-6
     rr, cc, kk = np.nonzero(own)
     zb_all, zt_all = prev[rr, cc, kk], lt[rr, cc, kk]
-    rr, cc = rr + r0, cc + c0
+    if floor is not None:
+        zb_all = np.maximum(zb_all, floor[r0:r1, c0:c1][rr, cc])
     res = raster.spec.resolution
     xs_l: list[npt.NDArray[np.float64]] = []
     ys_l: list[npt.NDArray[np.float64]] = []
@@ -153,16 +221,19 @@ def all_surface_samples(raster: WorldRaster, iid: int) -> SurfaceSamples:
     if rr.size:
         zb = zb_all.astype(np.float64)
         zt = zt_all.astype(np.float64)
-        cx, cy = raster.spec.cell_to_world(rr, cc)
-        is_top = zt >= raster.top[rr, cc] - 1e-6
+        cx, cy = raster.spec.cell_to_world(rr + r0, cc + c0)
+        is_top = zt >= col_top[r0:r1, c0:c1][rr, cc] - 1e-6
         if is_top.any():
             xs_l.append(cx[is_top])
             ys_l.append(cy[is_top])
             zs_l.append(zt[is_top] + _FACE_EPS)
             nn_l.append((0.0, 0.0, 1.0, int(is_top.sum())))
             ar_l.append(np.full(int(is_top.sum()), res * res))
-        pad = np.zeros((raster.spec.rows + 2, raster.spec.cols + 2), dtype=np.float64)
-        pad[1:-1, 1:-1] = raster.top
+        # the window's column tops with a one-cell border (zero beyond the grid)
+        pad = np.zeros((r1 - r0 + 2, c1 - c0 + 2), dtype=np.float64)
+        gr0, gc0 = max(r0 - 1, 0), max(c0 - 1, 0)
+        gr1, gc1 = min(r1 + 1, raster.spec.rows), min(c1 + 1, raster.spec.cols)
+        pad[gr0 - r0 + 1 : gr1 - r0 + 1, gc0 - c0 + 1 : gc1 - c0 + 1] = col_top[gr0:gr1, gc0:gc1]
         for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0)):
             nt = pad[rr + 1 + dr, cc + 1 + dc]
             lo = np.maximum(zb, nt)
@@ -172,11 +243,11 @@ def all_surface_samples(raster: WorldRaster, iid: int) -> SurfaceSamples:
             lo_e, hi_e = lo[exposed], zt[exposed]
             ex = cx[exposed] + dc * (res / 2.0 + _FACE_EPS)
             ey = cy[exposed] + dr * (res / 2.0 + _FACE_EPS)
-            parts = np.maximum(1, np.ceil((hi_e - lo_e) / SIDE_SAMPLE_M)).astype(np.int64)
-            idx = np.repeat(np.arange(lo_e.size), parts)
-            first = np.repeat(np.cumsum(parts) - parts, parts)
+            n_parts = np.maximum(1, np.ceil((hi_e - lo_e) / SIDE_SAMPLE_M)).astype(np.int64)
+            idx = np.repeat(np.arange(lo_e.size), n_parts)
+            first = np.repeat(np.cumsum(n_parts) - n_parts, n_parts)
             j = np.arange(idx.size) - first
-            hgt = (hi_e - lo_e)[idx] / parts[idx]
+            hgt = (hi_e - lo_e)[idx] / n_parts[idx]
             xs_l.append(ex[idx])
             ys_l.append(ey[idx])
             zs_l.append(lo_e[idx] + (j + 0.5) * hgt)

@@ -178,3 +178,40 @@ def test_feature_errors(edit, message: str) -> None:  # type: ignore[no-untyped-
     edit(data)
     with pytest.raises(HouseFileError, match=message):
         house_from_dict(data, "h.yaml")
+
+
+def test_things_under_a_slab_table_show(house: House, raster: WorldRaster) -> None:
+    """A desk top on legs: the box under it renders, the floor under it is open in the
+    rendering columns, navigation still treats the footprint as an obstacle."""
+    assert raster.overhang is not None
+    r, c = _cell(raster, 7.2, 1.3)  # under the slab, between the legs, beside the box
+    assert raster.top[r, c] == 0.0
+    assert raster.overhang.top[r, c] == pytest.approx(0.75)
+    nav = NavGrid.from_raster(raster, agent_radius=0.18)
+    assert not bool(nav.navigable_at(np.array([7.2]), np.array([1.3]))[0])
+    ren = Renderer(raster, CameraConfig())
+    out = ren.render(Pose(x=6.0, y=1.2, yaw=0.3))
+    assert out.stats is not None
+    for oid in ("box1", "desk0", "bottle0"):
+        assert out.stats.pixels[raster.object_iid[oid]] > 500, oid
+    # the composed frame's statistics are those of its instance image
+    assert np.array_equal(
+        out.stats.pixels[: int(out.instance.max()) + 1], np.bincount(out.instance.ravel())
+    )
+    assert int((out.stats.run_r1 - out.stats.run_r0).sum()) == out.instance.size
+    # the slab hides the box from above: its top face is under the slab
+    from sapnav_bt.sim.visibility import all_surface_samples
+
+    s = all_surface_samples(raster, raster.object_iid["box1"])
+    assert s.size and (s.nz > 0).any()
+    # depth back-projects onto the slab's top where the slab shows
+    iid = raster.object_iid["desk0"]
+    v, u = np.argwhere(out.instance == iid)[0]
+    assert np.isfinite(out.depth_raw[v, u])
+
+
+def test_slab_errors() -> None:
+    data = _data()
+    _obj(data, "desk0")["slab"] = 0.9
+    with pytest.raises(HouseFileError, match="slab"):
+        house_from_dict(data, "h.yaml")

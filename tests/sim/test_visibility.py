@@ -118,3 +118,22 @@ def two_room_dict() -> dict:  # type: ignore[type-arg]
     with open("docs/examples/two_rooms.yaml", encoding="utf-8") as f:
         data: dict = yaml.safe_load(f)  # type: ignore[type-arg]
     return data
+
+
+def test_every_feature_view_point_renders_the_object() -> None:
+    """Brute force on the feature house (slab desk, open-top crib, books in a bookcase,
+    window, L sofa, closed door): every view point of every object renders it."""
+    from sapnav_bt.sim.house import load_house
+
+    house = load_house("docs/examples/real_home.yaml")
+    raster = rasterize(house)
+    nav = NavGrid.from_raster(raster, agent_radius=0.18)
+    ren = Renderer(raster, CAM)
+    for o in house.objects:
+        vps = view_points_for(raster, nav, o)
+        if o.hidden:
+            assert vps == []
+            continue
+        assert vps, o.id
+        for x, y in vps[:: max(1, len(vps) // 4)]:
+            assert _best_pixels(ren, raster, o, x, y) > 0, (o.id, x, y)
