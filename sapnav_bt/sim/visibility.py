@@ -347,12 +347,16 @@ def unseeable_objects(house: House, raster: WorldRaster | None = None) -> list[t
     it is seen depends on the camera.  Objects marked ``hidden`` (decoys) are skipped.
     """
     r = raster if raster is not None else rasterize_cached(house)
+    # an object topping some column shows its top face: only the others need a closer look
+    tops = {int(v) for v in np.unique(r.layer_id[:, :, -1][r.top > 0])}
+    if r.overhang is not None:
+        tops |= {int(v) for v in np.unique(r.overhang.layer_id[:, :, -1][r.overhang.top > 0])}
     out: list[tuple[str, str]] = []
     for o in house.objects:
         if o.hidden:
             continue
         iid = r.object_iid[o.id]
-        if all_surface_samples(r, iid).size:
+        if iid in tops or all_surface_samples(r, iid).size:
             continue
         if o.wall_mounted and not (r.layer_id == iid).any():
             gap, wall = _wall_gap(house, o)
