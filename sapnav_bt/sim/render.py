@@ -278,6 +278,8 @@ class Renderer:
         # slab tops on legs: a second renderer over the overhang columns (see module doc)
         self._over: Renderer | None = None
         self._lift = np.zeros(0, dtype=np.float32)
+        self._over_xy = np.zeros((0, 2), dtype=np.float64)
+        self._half_fov = math.pi
         ov = raster.overhang
         if ov is not None:
             sub = dataclasses.replace(
@@ -287,6 +289,10 @@ class Renderer:
             lift = np.full(max(n_ids, ov.lift.size), np.inf, dtype=np.float32)
             lift[: ov.lift.size] = ov.lift
             self._lift = lift
+            orr, occ = np.nonzero(ov.top > 0)
+            ox_, oy_ = spec.cell_to_world(orr, occ)
+            self._over_xy = np.stack([ox_, oy_], axis=1)
+            self._half_fov = math.atan2(self.width / 2.0, self.fx)
         logger.debug(
             "Renderer %dx%d, %d samples of %.3f m up to %.1f m",
             W,
@@ -386,7 +392,7 @@ class Renderer:
     def render(self, pose: Pose) -> RenderOutput:
         """Render RGB, depth and instance ids seen from ``pose``."""
         out = self._render_columns(pose)
-        if self._over is None:
+        if self._over is None or not self._overhang_in_view(pose):
             return out
         up = self._over._render_columns(pose)
         with np.errstate(invalid="ignore", over="ignore"):
@@ -403,6 +409,21 @@ class Renderer:
             depth_raw=np.where(use, up.depth_raw, out.depth_raw).astype(np.float32),
             instance=inst,
             stats=self._image_stats(inst),
+        )
+
+    def _overhang_in_view(self, pose: Pose) -> bool:
+        """Whether any overhang cell lies within the horizontal field of view and the render
+        range (with a cell of margin): otherwise the second pass would change nothing."""
+        d = self._over_xy - np.array([pose.x, pose.y])
+        dist = np.hypot(d[:, 0], d[:, 1])
+        bearing = np.arctan2(d[:, 1], d[:, 0]) - float(pose.yaw)
+        off = np.abs((bearing + math.pi) % (2.0 * math.pi) - math.pi)
+        margin = np.arctan2(self.res, np.maximum(dist, 1e-6))
+        near = dist <= self.res * 1.5
+        return bool(
+            np.any(
+                near | ((dist <= self.render_range + self.res) & (off <= self._half_fov + margin))
+            )
         )
 
     def _image_stats(self, inst: I32) -> FrameStats:

@@ -215,3 +215,18 @@ def test_slab_errors() -> None:
     _obj(data, "desk0")["slab"] = 0.9
     with pytest.raises(HouseFileError, match="slab"):
         house_from_dict(data, "h.yaml")
+
+
+def test_second_pass_skipped_only_when_it_changes_nothing(
+    raster: WorldRaster, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    ren = Renderer(raster, CameraConfig())
+    poses = [
+        Pose(x=x, y=y, yaw=a) for x, y in ((6.0, 1.2), (2.5, 2.5)) for a in np.arange(0, 6.3, 0.7)
+    ]
+    culled = [ren.render(p) for p in poses]
+    assert 0 < sum(not ren._overhang_in_view(p) for p in poses) < len(poses)
+    monkeypatch.setattr(Renderer, "_overhang_in_view", lambda self, pose: True)
+    for p, a in zip(poses, culled, strict=True):
+        b = ren.render(p)
+        assert np.array_equal(a.instance, b.instance) and np.array_equal(a.rgb, b.rgb)
