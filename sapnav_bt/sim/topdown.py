@@ -96,6 +96,7 @@ class TopdownCanvas:
     LEGEND: ClassVar[dict[str, tuple[str, str, Colour]]] = {
         # kind: (text, swatch shape, colour)
         "door": ("door (bar across the doorway)", "door", (160, 110, 60)),
+        "closed door": ("closed door (thick bar, no tick)", "line", (110, 72, 40)),
         "target": ("target object (outlined)", "outline", _HIGHLIGHT),
         "view point": ("view point of a target", "dot", _VIEW),
         "path": ("agent's path", "line", _TRAJ),
@@ -187,11 +188,21 @@ class TopdownCanvas:
             else:
                 a, b = (door.x, door.y - hw), (door.x, door.y + hw)
                 t0, t1 = (door.x - 0.15, door.y), (door.x + 0.15, door.y)
+            if not door.is_open:  # a closed door: a thick bar, no tick
+                cv2.line(
+                    body,
+                    self.px(*a),
+                    self.px(*b),
+                    door.colour,
+                    max(3, round(0.14 * k)),
+                    cv2.LINE_AA,
+                )
+                self.use("closed door")
+                continue
             cv2.line(
                 body, self.px(*a), self.px(*b), door.colour, max(2, round(0.06 * k)), cv2.LINE_AA
             )
             cv2.line(body, self.px(*t0), self.px(*t1), door.colour, 2, cv2.LINE_AA)
-        if house.doors:
             self.use("door")
         iid_colour = self.raster.instance_colours
         for obj in sorted(house.objects, key=lambda o: (o.bottom, o.wall_mounted)):
