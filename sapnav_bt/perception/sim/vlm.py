@@ -265,8 +265,7 @@ class SimRegionMatcher:
         for iid, e in best.items():
             ocat = world.categories[int(world.cat_index[iid])]
             obj = world.objects[iid]
-            held = getattr(obj, "attributes", {})
-            match = all(held.get(k) == val for k, val in attrs.items())
+            match = all(_has_attribute(obj, k, val) for k, val in attrs.items())
             if ocat == cat and match:
                 q = p.r_max * e
             elif ocat == cat:
@@ -497,8 +496,7 @@ class SimTargetVerifier:
     def attribute_truth(self, ev: ViewEvidence, iid: int, attribute: AttributeSpec) -> bool:
         """Whether a (non-relation) attribute truly holds for an instance (ground truth)."""
         obj = ev.world.objects[iid]
-        held = getattr(obj, "attributes", {})
-        return bool(held.get(attribute.kind) == attribute.value)
+        return _has_attribute(obj, attribute.kind, attribute.value)
 
     def _attribute(
         self, ev: ViewEvidence, iid: int, attribute: AttributeSpec, q: float, u: float
@@ -586,3 +584,13 @@ def flat_relation(attribute: AttributeSpec) -> Relation | None:
     if kind not in RELATION_KINDS or kind == "between":
         return None
     return Relation(relation=kind, anchors=(Anchor(category=attribute.value),))
+
+
+def _has_attribute(obj: object, kind: str, value: str) -> bool:
+    """Whether a world object holds an attribute value; each of several colours or materials
+    of a house object counts (``HouseObject.has_attribute``)."""
+    held = getattr(obj, "attributes", {})
+    if kind not in held:
+        return False
+    has = getattr(obj, "has_attribute", None)
+    return bool(has(kind, value)) if callable(has) else bool(held.get(kind) == value)
