@@ -401,3 +401,25 @@ def test_image_text_reads_an_out_of_vocabulary_goal_phrase(lounge: World) -> Non
     other = its.clean_score(o, "Seems like there is a flibbert ahead.")
     sofa = its.clean_score(o, "Seems like there is a sofa ahead.")
     assert sofa >= phrase > other + 0.2
+
+
+def test_an_anchor_in_another_room_is_not_related() -> None:
+    """Objects of two rooms are not related (as in the episode ground truth): a sofa in the
+    neighbouring open-plan room is in view, yet 'the coffee table near the sofa' is a guess."""
+    base = lounge_house()
+    objs = [o.model_copy(update={"room": "r2"}) if o.id == "sofa" else o for o in base.objects]
+    rooms = [
+        Room(id="r", areas=[Area(type="living room", rects=[(0.0, 1.5, 8.0, 6.0)])]),
+        Room(id="r2", areas=[Area(type="living room", rects=[(0.0, 0.0, 8.0, 1.5)])]),
+    ]
+    split = World(House(rooms=rooms, walls=base.walls, objects=objs))
+    perfect = SimTargetVerifier(SimPerceptionConfig.profile("perfect"))
+    for world, related in ((World(base), True), (split, False)):
+        o = observe(world, VIEW, SOFA_GOAL)
+        table = _mask_detection(o, world.iid("table"))
+        v = perfect.verify(o, table, "coffee table", (), [rel("near", "sofa")])
+        if related:
+            assert v.attributes[0].holds and v.attributes[0].confidence > 0.9
+        else:
+            # the unseen answer: yes with relation_unseen_yes, either way at its chance level
+            assert round(v.attributes[0].confidence, 6) in (0.4, 0.6)

@@ -509,18 +509,26 @@ class SimTargetVerifier:
     # -- relations ------------------------------------------------------------------------
     def anchors_in_view(self, ev: ViewEvidence, iid: int, anchor: Anchor) -> list[int]:
         """Positions in ``ev`` of the objects in view (pixels ≥ the detector's minimum) that
-        could be ``anchor``: a category the anchor's text covers, its attributes holding."""
+        could be ``anchor``: in the instance's room, a category the anchor's text covers, its
+        attributes holding."""
         pm = prompt_matcher(self.config.detector.phrase_similarity)
         prompt = pm.resolve(anchor.category, anchor.vocabulary_matches or None)
         min_px = self.config.detector.min_pixel_fraction * ev.image_pixels
         attrs = [a for a in anchor.attributes if a.kind != "relation"]
+        target = ev.world.objects.get(iid)
+        room = target.room if isinstance(target, HouseObject) else None
         out: list[int] = []
         for i in range(ev.iids.size):
             other = int(ev.iids[i])
             if other == iid or ev.pixels[i] < min_px:
                 continue
-            if not isinstance(ev.world.objects.get(other), HouseObject):
+            obj = ev.world.objects.get(other)
+            if not isinstance(obj, HouseObject):
                 continue  # doors are not object anchors
+            if room is not None and obj.room != room:
+                # a wall stands between them: an annotator (and the episode ground truth,
+                # sim/episodes.GroundTruth) does not relate objects of two rooms
+                continue
             if not pm.covers(prompt, ev.category(i)):
                 continue
             if all(self.attribute_truth(ev, other, a) for a in attrs):
