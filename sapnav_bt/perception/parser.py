@@ -494,7 +494,7 @@ class RuleBasedParser:
         return hit if isinstance(hit, str) else None
 
     def _find_typo(self, word: str) -> str | None:
-        if len(word) < 3 or word in lx.KNOWN_NOUNS:
+        if len(word) < 3 or word in lx.KNOWN_NOUNS or word in lx.PLACE_WORDS:
             return None
         hits = {
             c

@@ -154,7 +154,7 @@ def test_llm_parser_canonicalises_loose_answers(fake_server: Any, llm: OpenAIVLM
         }
     )
     g = llm.parse("Find the gray kitchen cabinets at the foot of the wooden bed")
-    assert g.category == "kitchen cabinet" and g.vocabulary_matches == ("cabinet",)
+    assert g.category == "kitchen cabinet" and g.vocabulary_matches == ()
     assert g.attributes[0] == AttributeSpec(kind="colour", value="grey")
     anchor = g.relations[0].anchors[0]
     assert anchor.category == "bed"
@@ -254,7 +254,7 @@ def test_relation_anchor_keeps_its_attributes_and_unknown_nouns() -> None:
     g = P.parse("Find the toilet with a tissue box")
     assert g.category == "toilet"
     assert g.relations[0].anchors[0].category == "tissue box"
-    assert g.relations[0].anchors[0].vocabulary_matches == ("box",)
+    assert g.relations[0].anchors[0].vocabulary_matches == ()  # a vocabulary category
     assert g.relations[0].phrase() == "with the tissue box"
 
 
@@ -275,11 +275,12 @@ def test_relation_model_checks_kind_and_arity() -> None:
 @pytest.mark.parametrize(
     ("text", "category", "matches"),
     [
-        ("the bath vanity", "bath vanity", ()),
-        ("the bed table", "bed table", ()),
+        ("the bath vanity", "vanity", ()),  # a synonym of the vocabulary's "vanity"
+        ("the bed table", "bed table", ("table",)),  # kept; a bed table is a table
         ("the shower curtain", "shower curtain", ()),
         ("the side table", "side table", ()),
-        ("the kitchen cabinet", "kitchen cabinet", ("cabinet",)),
+        ("the kitchen cabinet", "kitchen cabinet", ()),
+        ("the corner cabinet", "corner cabinet", ("cabinet",)),
         ("the radiator", "radiator", ()),
     ],
 )
@@ -548,10 +549,10 @@ def test_out_of_vocabulary_target_in_the_simulator_is_a_clear_error() -> None:
         env.camera_height,
         env.depth_range,
     )
-    ep = ep.model_copy(update={"instruction": "Find the bath vanity", "max_steps": 5})
+    ep = ep.model_copy(update={"instruction": "Find the hammock", "max_steps": 5})
     r = run_episode(env, agent, ep)
     assert r.failure_cause == "error"
-    assert r.error is not None and "unknown category 'bath vanity'" in r.error
+    assert r.error is not None and "unknown category 'hammock'" in r.error
 
 
 @pytest.mark.parametrize("description", ["concise", "detailed"])

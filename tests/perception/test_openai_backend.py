@@ -191,7 +191,7 @@ def test_parse_keeps_an_unknown_category_and_rejects_an_unknown_room(
 ) -> None:
     reply = {
         "granularity": "scene",
-        "category": "Bath Vanities",
+        "category": "Pool Tables",
         "room_type": None,
         "other_room_types": [],
         "region_description": None,
@@ -199,8 +199,8 @@ def test_parse_keeps_an_unknown_category_and_rejects_an_unknown_room(
         "relations": [],
     }
     fake_server.answer(reply)
-    goal = vlm.parse("Find the bath vanity")
-    assert goal.category == "bath vanity" and goal.vocabulary_matches == ()
+    goal = vlm.parse("Find the pool table")
+    assert goal.category == "pool table" and goal.vocabulary_matches == ("table",)
     fake_server.answer({**reply, "category": "sofaa"})
     assert vlm.parse("Find the sofaa").category == "sofa"  # one typo from a vocabulary word
     fake_server.answer({**reply, "granularity": "room", "room_type": "dungeon"})
