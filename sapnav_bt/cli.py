@@ -61,13 +61,13 @@ def _house_arg(text: str) -> tuple[int | None, str | None]:
     return None, text
 
 
-def _load_house(text: str):  # type: ignore[no-untyped-def]
-    from .sim.generator import generate_house
+def _load_house(text: str, furnishing: str = "dense"):  # type: ignore[no-untyped-def]
+    from .sim.generator import GeneratorConfig, generate_house
     from .sim.house import load_house
 
     seed, path = _house_arg(text)
     if seed is not None:
-        return generate_house(seed), seed, None
+        return generate_house(seed, GeneratorConfig(furnishing=furnishing)), seed, None
     assert path is not None
     return load_house(path), None, path
 
@@ -90,13 +90,13 @@ def _expand_houses(items: Sequence[str]) -> list[str]:
 
 def cmd_sim_gen(args: argparse.Namespace) -> int:
     """Generate a house and write its file and top-down plan."""
-    from .sim.generator import generate_house
+    from .sim.generator import GeneratorConfig, generate_house
     from .sim.house import save_house
     from .sim.raster import rasterize
     from .sim.topdown import draw_topdown, save_png
 
     out = Path(args.out)
-    house = generate_house(args.seed)
+    house = generate_house(args.seed, GeneratorConfig(furnishing=args.furnishing))
     path = save_house(house, out / f"house-{args.seed}.{args.format}")
     png = save_png(out / f"house-{args.seed}.png", draw_topdown(rasterize(house)))
     types = ", ".join(f"{r.id}:{'+'.join(r.types)}" for r in house.rooms)
@@ -118,7 +118,8 @@ def cmd_sim_show(args: argparse.Namespace) -> int:
     from .sim.raster import rasterize
     from .sim.topdown import draw_topdown, render_views, save_png
 
-    house, _, _ = _load_house(args.house)
+    cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
+    house, _, _ = _load_house(args.house, cfg.sim.furnishing)
     if args.list:
         from .sim.describe import describe_house
 
@@ -126,7 +127,6 @@ def cmd_sim_show(args: argparse.Namespace) -> int:
         return 0
     if args.out is None:
         raise SapNavError("sim show: give --out DIR for the pictures (or --list)")
-    cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
     raster = rasterize(house, cfg.sim.resolution)
     if args.pose is not None:
         x, y, yaw = args.pose
@@ -267,7 +267,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         return _run_one(args, cfg, env, episode)
     if getattr(args, "episodes", None) or getattr(args, "suite", None):
         raise SapNavError("--episodes / --suite select an episode only with --episode-id ID")
-    house, seed, path = _load_house(args.house)
+    house, seed, path = _load_house(args.house, cfg.sim.furnishing)
     ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
     if args.instruction:
         goal = RuleBasedParser().parse(args.instruction)  # reference parse for the metrics
@@ -613,7 +613,7 @@ def cmd_sim_serve(args: argparse.Namespace) -> int:
 
     cfg = SapNavConfig.from_yaml(args.config) if args.config else SapNavConfig()
     profile = _robot_profile(args)
-    house, seed, path = _load_house(args.house)
+    house, seed, path = _load_house(args.house, cfg.sim.furnishing)
     ref = HouseRef(seed=seed) if seed is not None else HouseRef(path=str(path))
     if args.instruction:
         goal = RuleBasedParser().parse(args.instruction)
@@ -941,6 +941,12 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--seed", type=_seed, required=True)
     g.add_argument("--out", type=_out_dir, required=True, help="output folder")
     g.add_argument("--format", choices=["yaml", "json"], default="yaml")
+    g.add_argument(
+        "--furnishing",
+        choices=["dense", "classic"],
+        default="dense",
+        help="dense: rooms as full as real homes (default); classic: the earlier, sparser houses",
+    )
     g.set_defaults(func=cmd_sim_gen)
 
     s = sim.add_parser("show", help="plan and first-person views of a house")

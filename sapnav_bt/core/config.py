@@ -65,6 +65,11 @@ class SimConfig(_Section):
     odometry_noise: bool = False
     odometry_noise_xy: float = Field(0.01, ge=0.0, description="std of xy noise per move (m)")
     odometry_noise_yaw_deg: float = Field(0.5, ge=0.0, description="std of yaw noise per turn")
+    furnishing: Literal["classic", "dense"] = Field(
+        "dense",
+        description="how the generator furnishes houses given by seed: dense (as full as real "
+        "homes, the default) or classic (the sparser houses of earlier records, byte for byte)",
+    )
 
 
 class ObstacleMapConfig(_Section):

@@ -295,7 +295,7 @@ def _sim_world(env: Any, ref: HouseRef, house: Any, config: SapNavConfig) -> tup
     from ..sim.navgrid import NavGrid
     from ..sim.raster import rasterize_cached
 
-    house = house if house is not None else default_house_loader(ref)
+    house = house if house is not None else default_house_loader(ref, config.sim.furnishing)
     raster = rasterize_cached(house, config.sim.resolution)
     return house, NavGrid.from_raster(raster, agent_radius=config.agent.radius)
 

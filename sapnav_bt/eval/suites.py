@@ -129,12 +129,13 @@ def get_suite(name: str) -> Suite:
 
 def generate_suite_episodes(suite: Suite, base: SapNavConfig | None = None) -> list[Episode]:
     """Generate ``suite``'s episodes (deterministic: same suite, same episodes, same order)."""
-    from ..sim.generator import generate_house
+    from ..sim.generator import GeneratorConfig, generate_house
 
     cfg = suite.config(base)
+    gen_cfg = GeneratorConfig(furnishing=cfg.sim.furnishing)
     episodes: list[Episode] = []
     for seed in suite.house_seeds:
-        house = generate_house(seed)
+        house = generate_house(seed, gen_cfg)
         made = generate_episodes(
             house,
             suite.per_level,

@@ -17,6 +17,8 @@ perception and metrics only.
 
 from __future__ import annotations
 
+import functools
+
 import logging
 import math
 from collections.abc import Callable
@@ -61,12 +63,16 @@ class SimPrivileged:
     (a stand-in renderer): simulated perception then scans the image itself."""
 
 
-def default_house_loader(ref: HouseRef) -> House:
-    """Generate a house from its seed, or read it from its file."""
+def default_house_loader(ref: HouseRef, furnishing: str = "dense") -> House:
+    """Generate a house from its seed (furnished ``furnishing``: ``dense`` or ``classic``,
+    ``SimConfig.furnishing``), or read it from its file."""
     if ref.seed is not None:
-        from .generator import generate_house  # type: ignore[import-not-found,unused-ignore]
+        from .generator import (  # type: ignore[import-not-found,unused-ignore]
+            GeneratorConfig,
+            generate_house,
+        )
 
-        house: House = generate_house(ref.seed)
+        house: House = generate_house(ref.seed, GeneratorConfig(furnishing=furnishing))
         return house
     assert ref.path is not None  # HouseRef guarantees exactly one
     if ref.root is None:  # made in code or from a flag: the path as given
@@ -97,7 +103,9 @@ class SimEnv:
         renderer_factory: RendererFactory | None = None,
     ) -> None:
         self.config = config or SapNavConfig()
-        self._load_house = house_loader or default_house_loader
+        self._load_house = house_loader or functools.partial(
+            default_house_loader, furnishing=self.config.sim.furnishing
+        )
         self._renderer_factory = renderer_factory or self._default_renderer
         self._worlds: dict[str, tuple[House, WorldRaster, NavGrid, Any]] = {}
         self._episode: Episode | None = None

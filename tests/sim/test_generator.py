@@ -358,12 +358,15 @@ def test_vocabulary_coverage_and_shared_categories() -> None:
     hs = stats_houses()
     cats = {o.category for h in hs for o in h.objects}
     assert len(cats) >= 55, sorted(set(load_vocabulary().categories) - cats)
+    voc = load_vocabulary()
     where: dict[str, set[str]] = {}
     for h in hs:
         for o in h.objects:
             where.setdefault(o.category, set()).add(h.object_room_type(o))
     for c in ("lamp", "chair", "plant", "shelf", "picture", "trash can", "towel", "cabinet"):
-        assert len(where.get(c, set())) >= 2, (c, where.get(c))
+        # the category or its kinds (the dense world's lamps are table, floor, desk lamps)
+        rooms = set().union(*(v for k, v in where.items() if voc.covers(c, k)))
+        assert len(rooms) >= 2, (c, rooms)
 
 
 def test_attributes_distinct_and_consistent() -> None:

@@ -344,6 +344,6 @@ colours:
   orange: [226, 124, 40]
   pink: [226, 140, 170]
   purple: [120, 64, 150]
-materials: [wood, metal, plastic, glass, fabric, leather, ceramic, stone, wicker]
+materials: [wood, metal, plastic, glass, fabric, leather, ceramic, stone, wicker, paper, rubber]
 sizes: [small, medium, large]
 shapes: [round, square, rectangular, tall, low]

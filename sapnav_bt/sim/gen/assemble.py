@@ -104,8 +104,9 @@ def _build(
         )
     rooms: list[Room] = []
     used_floor: list[RGB] = []
+    room_specs = table.room_table(cfg.furnishing)
     for p in plans:
-        rspec = table.rooms.get(p.type)
+        rspec = room_specs.get(p.type)
         floor_pal = rspec.floor if rspec else ((180, 170, 150),)
         wall_pal = rspec.walls if rspec else ((220, 215, 205),)
         fc = _jitter(rng, floor_pal[int(rng.integers(0, len(floor_pal)))])

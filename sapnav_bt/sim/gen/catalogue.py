@@ -58,18 +58,42 @@ class ItemSpec(_Frozen):
 
 
 class RoomSpec(_Frozen):
-    """Colour palettes and items of one room type."""
+    """Colour palettes and items of one room type.
 
-    floor: tuple[RGB, ...] = Field(min_length=1)
-    walls: tuple[RGB, ...] = Field(min_length=1)
+    In ``dense_rooms`` the palettes may be left out: the room type's ``rooms`` palettes apply.
+    """
+
+    floor: tuple[RGB, ...] = ()
+    walls: tuple[RGB, ...] = ()
     items: tuple[ItemSpec, ...] = ()
 
 
 class FurnitureTable(_Frozen):
-    """The whole furniture table: categories and per-room-type items."""
+    """The whole furniture table: categories and per-room-type items.
+
+    ``rooms`` furnishes the ``classic`` world, ``dense_rooms`` the ``dense`` one
+    (:attr:`GeneratorConfig.furnishing`); a table without ``dense_rooms`` furnishes both
+    alike.
+    """
 
     categories: dict[str, CategorySpec]
     rooms: dict[str, RoomSpec]
+    dense_rooms: dict[str, RoomSpec] = Field(default_factory=dict)
+
+    def room_table(self, furnishing: str) -> dict[str, RoomSpec]:
+        """The per-room-type specs of ``furnishing`` (``classic`` or ``dense``), palettes
+        filled in from ``rooms`` where a dense room leaves them out."""
+        if furnishing == "classic" or not self.dense_rooms:
+            return self.rooms
+        out: dict[str, RoomSpec] = {}
+        for rtype, spec in self.dense_rooms.items():
+            base = self.rooms.get(rtype)
+            out[rtype] = RoomSpec(
+                floor=spec.floor or (base.floor if base else ((180, 170, 150),)),
+                walls=spec.walls or (base.walls if base else ((220, 215, 205),)),
+                items=spec.items,
+            )
+        return out
 
 
 def _validate_table(table: FurnitureTable, source: str) -> FurnitureTable:
@@ -104,15 +128,19 @@ def _validate_table(table: FurnitureTable, source: str) -> FurnitureTable:
             raise SapNavError(f"{source}: {where}.materials: unknown materials {bad_m}")
         if spec.mount is not None and not 0.0 <= spec.mount[0] <= spec.mount[1]:
             raise SapNavError(f"{source}: {where}.mount: need 0 <= min <= max")
-    for rtype, rspec in table.rooms.items():
+    sections = [("rooms", r, s) for r, s in table.rooms.items()]
+    sections += [("dense_rooms", r, s) for r, s in table.dense_rooms.items()]
+    for section, rtype, rspec in sections:
         try:
             canon = voc.canonical_room_type(rtype)
         except UnknownCategoryError as exc:
-            raise SapNavError(f"{source}: rooms.{rtype}: {exc}") from exc
+            raise SapNavError(f"{source}: {section}.{rtype}: {exc}") from exc
         if canon != rtype:
-            raise SapNavError(f"{source}: rooms.{rtype}: use the canonical name {canon!r}")
+            raise SapNavError(f"{source}: {section}.{rtype}: use the canonical name {canon!r}")
+        if section == "rooms" and (not rspec.floor or not rspec.walls):
+            raise SapNavError(f"{source}: rooms.{rtype}: needs 'floor' and 'walls' palettes")
         for i, item in enumerate(rspec.items):
-            where = f"rooms.{rtype}.items[{i}] ({item.category})"
+            where = f"{section}.{rtype}.items[{i}] ({item.category})"
             canonical(item.category, where)
             if item.category not in table.categories:
                 raise SapNavError(f"{source}: {where}: category has no entry in 'categories'")
@@ -140,7 +168,9 @@ def _validate_table(table: FurnitureTable, source: str) -> FurnitureTable:
 
 def _parse_table(text: str, source: str) -> FurnitureTable:
     try:
-        raw = yaml.safe_load(text)
+        # the C build of the safe loader where present (same safe schema, ~10x faster): the
+        # packaged table is over a thousand lines
+        raw = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # noqa: S506
     except yaml.YAMLError as exc:
         raise SapNavError(f"{source}: not valid YAML: {exc}") from exc
     if not isinstance(raw, dict):

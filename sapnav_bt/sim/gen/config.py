@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 __all__ = ["GeneratorConfig"]
@@ -38,6 +40,13 @@ class GeneratorConfig(BaseModel):
     max_layout_attempts: int = Field(60, ge=1)
     furnish_attempts: int = Field(4, ge=1)
     furniture_file: str | None = None
+    furnishing: Literal["classic", "dense"] = "dense"
+    """Which per-room item lists furnish the rooms: ``dense`` (the default) furnishes them as
+    densely as real homes (a median of about 20 objects per room, most of them small things
+    standing on furniture: books, mugs, pillows, photo frames, towels, ...), from the furniture
+    table's ``dense_rooms``; ``classic`` uses its ``rooms`` and reproduces the houses of the
+    generator before the dense world (median 8 objects per room) byte for byte, for comparing
+    results with older records."""
 
     @model_validator(mode="after")
     def _ranges(self) -> GeneratorConfig:

@@ -19,6 +19,33 @@ _FLOOR_KINDS = ("against_wall", "along_wall", "corner", "centre")
 _SIDE_DEFAULTS = {"nightstand": "lateral", "office chair": "front", "coffee table": "front"}
 
 
+def _grid(sx: float, sy: float, hx: float, hy: float) -> list[tuple[float, float]]:
+    """Offsets in ``[-sx, sx] × [-sy, sy]`` about one object width apart (at most 13 × 13)."""
+
+    def axis(span: float, half: float) -> list[float]:
+        n = min(int(2.0 * span / max(2.0 * half + 0.01, 0.04)) + 1, 12)
+        if n <= 1 or span <= 0.0:
+            return [0.0]
+        return [-span + 2.0 * span * i / n for i in range(n + 1)]
+
+    return [(gx, gy) for gx in axis(sx, hx) for gy in axis(sy, hy)]
+
+
+def _clear(
+    par: Obj,
+    off: tuple[float, float],
+    hx: float,
+    hy: float,
+    inner: FRect,
+    taken: list[FRect],
+) -> bool:
+    """Whether a ``2hx × 2hy`` object at ``off`` from ``par``'s centre fits on its top,
+    1 cm clear of the objects already there (``taken``)."""
+    x, y = round(par.x + off[0], 3), round(par.y + off[1], 3)
+    bb = (x - hx, y - hy, x + hx, y + hy)
+    return inside(bb, inner) and not any(overlap(bb, t, 0.01) for t in taken)
+
+
 class Furnisher:
     """Draws and places the objects of one room, area by area."""
 
@@ -31,6 +58,8 @@ class Furnisher:
     ) -> None:
         self.rng = rng
         self.table = table
+        self.rooms = table.room_table(cfg.furnishing)
+        self.dense = cfg.furnishing == "dense"
         self.cfg = cfg
         self.used_attrs = used_attrs
         self.wall_off = cfg.wall_thickness / 2.0 + cfg.wall_clearance + 0.01
@@ -283,6 +312,57 @@ class Furnisher:
             return o
         return None
 
+    def _on_dense(self, ctx: RoomCtx, cat: str, parents: list[str]) -> Obj | None:
+        """On top of a parent, next to what already stands there (``dense`` furnishing).
+
+        Real surfaces carry several things (books, a lamp and a mug on one nightstand): every
+        candidate parent is tried, in random order; on each, a few random spots and then a grid
+        over its top find a spot clear of the objects already on it (1 cm apart), so a surface
+        fills up before an item is dropped.  The object shrinks to fit a small top, within
+        reason, as in :meth:`_on`.
+        """
+        cands = [f for f in ctx.floor if f.category in parents and f.top >= FREE_TOP]
+        if not cands:
+            return None
+        spec = self.table.categories[cat]
+        for k in self.rng.permutation(len(cands)):
+            par = cands[int(k)]
+            o = self._new(cat, par.yaw_q)
+            phx, phy = par.half
+            scale = 0.7 if par.round_fp else 1.0
+            ihx, ihy = phx * scale - 0.02, phy * scale - 0.02
+            if ihx <= 0.0 or ihy <= 0.0:
+                continue
+            hx, hy = o.half
+            if hx > ihx or hy > ihy:  # shrink to fit, within reason
+                f = min(ihx / hx, ihy / hy)
+                if f < 0.6 or min(o.width, o.depth) * f < 0.6 * min(spec.w[0], spec.d[0]):
+                    continue
+                o.width, o.depth = round(o.width * f - 1e-3, 3), round(o.depth * f - 1e-3, 3)
+                hx, hy = o.half
+            h = o.top
+            if par.top + h > self.cfg.wall_height - 0.05:
+                continue
+            sx, sy = max(ihx - hx, 0.0), max(ihy - hy, 0.0)
+            taken = [s.aabb for s in ctx.stacked if s.on is par]
+            u = self.rng.uniform(-1.0, 1.0, size=(4, 2))
+            spots = [(float(a) * sx, float(b) * sy) for a, b in u]
+            inner = (par.x - ihx, par.y - ihy, par.x + ihx, par.y + ihy)
+            spot = next((p for p in spots if _clear(par, p, hx, hy, inner, taken)), None)
+            if spot is None:
+                if not taken:
+                    continue
+                free = [p for p in _grid(sx, sy, hx, hy) if _clear(par, p, hx, hy, inner, taken)]
+                if not free:
+                    continue
+                spot = free[int(self.rng.integers(0, len(free)))]
+            o.x, o.y = round(par.x + spot[0], 3), round(par.y + spot[1], 3)
+            o.bottom = par.top
+            o.top = round(par.top + h, 3)
+            o.on = par
+            return o
+        return None
+
     def _wall_mounted(self, ctx: RoomCtx, area: FRect, cat: str, required: bool) -> Obj | None:
         sides = wall_sides(area, ctx.rect)
         spec = self.table.categories[cat]
@@ -345,7 +425,10 @@ class Furnisher:
             elif pl == "wall_mounted":
                 o = self._wall_mounted(ctx, area, item.category, required)
             elif pl.startswith("on:"):
-                o = self._on(ctx, item.category, pl[3:].split("/"), required)
+                if self.dense:
+                    o = self._on_dense(ctx, item.category, pl[3:].split("/"))
+                else:
+                    o = self._on(ctx, item.category, pl[3:].split("/"), required)
             elif pl.startswith("beside:"):
                 o = self._beside(ctx, area, item, pl[7:].split("/"), required)
             if o is not None:
@@ -356,7 +439,7 @@ class Furnisher:
         """Place every drawn item in ``ctx``; returns how many required items failed."""
         failed = 0
         for atype, area in ctx.areas:
-            spec = self.table.rooms.get(atype)
+            spec = self.rooms.get(atype)
             if spec is None:
                 continue
             entries: list[tuple[int, int, int, ItemSpec]] = []
@@ -373,6 +456,9 @@ class Furnisher:
                 )
                 if item.category == "rug":
                     phase = 1
+                elif self.dense and self.table.categories[item.category].h[1] < FREE_TOP:
+                    phase = 1  # mats, like rugs, go down after the furniture
+
                 entries.append((phase, 0 if item.required else 1, idx, item))
             entries.sort(key=lambda e: (e[0], e[1], e[2]))
             for _, _, _, item in entries:
