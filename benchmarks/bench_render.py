@@ -1,8 +1,11 @@
 """Benchmark ``Renderer.render``: median and p90 over random poses, pinned to one core.
 
-Usage: ``python benchmarks/bench_render.py [--width W --height H] [--repeats N]``.  Without
-``--width/--height`` it times 640×480 and 320×240.  Uses a generated house (seed 0) when
-``sapnav_bt.sim.generator.generate_house`` exists, otherwise a hand-built four-room house.
+Usage: ``python benchmarks/bench_render.py [--width W --height H] [--repeats N]
+[--largest-of N] [--furnishing classic|dense|both]``.  Without ``--width/--height`` it times
+640×480 and 320×240.  Uses a generated house (seed 0; with ``--largest-of N`` the largest
+floor area among seeds 0..N-1) when ``sapnav_bt.sim.generator.generate_house`` exists,
+otherwise a hand-built four-room house.  ``--furnishing both`` times the same seed furnished
+``classic`` and ``dense`` (GeneratorConfig.furnishing) one after the other.
 """
 
 from __future__ import annotations
@@ -59,13 +62,23 @@ def _hand_built() -> House:
     return House(rooms=rooms, walls=walls, doors=doors, objects=objects)
 
 
-def build_house() -> tuple[House, str]:
-    """A generated house of seed 0 if the generator exists, else the hand-built one."""
+def build_house(seed: int = 0, furnishing: str | None = None) -> tuple[House, str]:
+    """A generated house of ``seed`` if the generator exists, else the hand-built one."""
     try:
         gen = importlib.import_module("sapnav_bt.sim.generator")
-        return gen.generate_house(0), "generated (seed 0)"
+        if furnishing is None:
+            return gen.generate_house(seed), f"generated (seed {seed})"
+        house = gen.generate_house(seed, gen.GeneratorConfig(furnishing=furnishing))
+        return house, f"generated (seed {seed}, {furnishing}, {len(house.objects)} objects)"
     except (ImportError, AttributeError):
         return _hand_built(), "hand-built (4 rooms)"
+
+
+def largest_seed(n: int) -> int:
+    """The seed in ``0..n-1`` whose classic house has the largest floor area."""
+    gen = importlib.import_module("sapnav_bt.sim.generator")
+    cfg = gen.GeneratorConfig(furnishing="classic")
+    return max(range(n), key=lambda s: gen.generate_house(s, cfg).floor_area_m2)
 
 
 def free_poses(raster: WorldRaster, n: int, seed: int = 0) -> list[Pose]:
@@ -102,26 +115,81 @@ def main() -> None:
     ap.add_argument("--width", type=int, default=None)
     ap.add_argument("--height", type=int, default=None)
     ap.add_argument("--repeats", type=int, default=200)
+    ap.add_argument("--largest-of", type=int, default=0, help="largest house of seeds 0..N-1")
+    ap.add_argument("--furnishing", choices=["classic", "dense", "both"], default=None)
     args = ap.parse_args()
     pinned = "no"
     if hasattr(os, "sched_setaffinity"):
         cpu = min(os.sched_getaffinity(0))
         os.sched_setaffinity(0, {cpu})
         pinned = f"cpu {cpu}"
-    house, kind = build_house()
-    raster = rasterize(house)
+    seed = largest_seed(args.largest_of) if args.largest_of else 0
+    modes: list[str | None] = (
+        ["classic", "dense"] if args.furnishing == "both" else [args.furnishing]
+    )
     sizes = [(640, 480), (320, 240)]
     if args.width and args.height:
         sizes = [(args.width, args.height)]
+    if args.furnishing == "both":
+        _interleaved(seed, sizes, args.repeats, pinned)
+        return
+    for mode in modes:
+        house, kind = build_house(seed, mode)
+        raster = rasterize(house)
+        print(
+            f"house: {kind}, {house.floor_area_m2:.0f} m², grid {raster.spec.rows}x"
+            f"{raster.spec.cols}, pinned: {pinned}, poses: {args.repeats}\n"
+        )
+        print("| resolution | median (ms) | p90 (ms) |")
+        print("|---|---|---|")
+        for w, h in sizes:
+            med, p90 = time_renderer(raster, w, h, args.repeats)
+            print(f"| {w}x{h} | {med:.2f} | {p90:.2f} |")
+        print()
+
+
+def _interleaved(seed: int, sizes: list[tuple[int, int]], repeats: int, pinned: str) -> None:
+    """Classic and dense furnishing of one seed, rendered alternately from the same poses.
+
+    Alternating the two renders pose by pose makes the comparison fair on a loaded machine:
+    both see the same load; the paired ratio (dense / classic per pose) is reported too.
+    """
+    worlds = [build_house(seed, m) for m in ("classic", "dense")]
+    rasters = [rasterize(h) for h, _ in worlds]
+    free = (rasters[1].top == 0) & (rasters[1].room_index >= 0)  # free in both worlds
+    rng = np.random.default_rng(0)
+    cells = np.argwhere(free)
+    picks = cells[rng.integers(0, len(cells), repeats)]
+    xs, ys = rasters[1].spec.cell_to_world(picks[:, 0], picks[:, 1])
+    yaws = rng.uniform(-math.pi, math.pi, repeats)
+    poses = [
+        Pose(x=float(x), y=float(y), yaw=float(t)) for x, y, t in zip(xs, ys, yaws, strict=True)
+    ]
+    for (house, kind), r in zip(worlds, rasters, strict=True):
+        print(f"house: {kind}, {house.floor_area_m2:.0f} m², grid {r.spec.rows}x{r.spec.cols}")
+    print(f"pinned: {pinned}, poses: {repeats}, classic and dense rendered alternately\n")
     print(
-        f"house: {kind}, grid {raster.spec.rows}x{raster.spec.cols}, pinned: {pinned}, "
-        f"poses: {args.repeats}\n"
+        "| resolution | classic median / p90 (ms) | dense median / p90 (ms) "
+        "| dense / classic (paired median) |"
     )
-    print("| resolution | median (ms) | p90 (ms) |")
-    print("|---|---|---|")
+    print("|---|---|---|---|")
     for w, h in sizes:
-        med, p90 = time_renderer(raster, w, h, args.repeats)
-        print(f"| {w}x{h} | {med:.2f} | {p90:.2f} |")
+        rends = [Renderer(r, CameraConfig(width=w, height=h)) for r in rasters]
+        for p in poses[:5]:
+            for rd in rends:
+                rd.render(p)
+        t = np.zeros((2, repeats))
+        for i, p in enumerate(poses):
+            for k in (0, 1) if i % 2 == 0 else (1, 0):
+                t0 = time.perf_counter()
+                rends[k].render(p)
+                t[k, i] = time.perf_counter() - t0
+        ms = t * 1e3
+        ratio = float(np.median(ms[1] / ms[0]))
+        print(
+            f"| {w}x{h} | {np.median(ms[0]):.2f} / {np.percentile(ms[0], 90):.2f} | "
+            f"{np.median(ms[1]):.2f} / {np.percentile(ms[1], 90):.2f} | {ratio:.2f} |"
+        )
 
 
 if __name__ == "__main__":

@@ -18,7 +18,6 @@ perception and metrics only.
 from __future__ import annotations
 
 import functools
-
 import logging
 import math
 from collections.abc import Callable

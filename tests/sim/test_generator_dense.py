@@ -80,7 +80,7 @@ def test_the_config_reaches_the_simulator_and_the_suites() -> None:
     assert house.model_dump() == generate_house(3, CLASSIC).model_dump()
     house, _, _ = SimEnv(SapNavConfig()).house_world(HouseRef(seed=3))
     assert house.model_dump() == dense_house(3).model_dump()
-    with pytest.raises(ConfigError, match="sim.furnishing"):
+    with pytest.raises(ConfigError, match=r"sim\.furnishing"):
         SapNavConfig.from_dict({"sim": {"furnishing": "sparse"}})
 
 

@@ -168,9 +168,7 @@ def _validate_table(table: FurnitureTable, source: str) -> FurnitureTable:
 
 def _parse_table(text: str, source: str) -> FurnitureTable:
     try:
-        # the C build of the safe loader where present (same safe schema, ~10x faster): the
-        # packaged table is over a thousand lines
-        raw = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # noqa: S506
+        raw = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise SapNavError(f"{source}: not valid YAML: {exc}") from exc
     if not isinstance(raw, dict):

@@ -20,10 +20,10 @@ _SIDE_DEFAULTS = {"nightstand": "lateral", "office chair": "front", "coffee tabl
 
 
 def _grid(sx: float, sy: float, hx: float, hy: float) -> list[tuple[float, float]]:
-    """Offsets in ``[-sx, sx] × [-sy, sy]`` about one object width apart (at most 13 × 13)."""
+    """Offsets in ``[-sx, sx] × [-sy, sy]`` about one object width apart (at most 11 × 11)."""
 
     def axis(span: float, half: float) -> list[float]:
-        n = min(int(2.0 * span / max(2.0 * half + 0.01, 0.04)) + 1, 12)
+        n = min(int(2.0 * span / max(2.0 * half + 0.01, 0.04)) + 1, 10)
         if n <= 1 or span <= 0.0:
             return [0.0]
         return [-span + 2.0 * span * i / n for i in range(n + 1)]
@@ -79,7 +79,8 @@ class Furnisher:
             vals.append(round(lo + u * (hi - lo), 3))
             if hi > lo:
                 norms.append(u)
-        return vals[0], vals[1], vals[2], (float(np.mean(norms)) if norms else 0.5)
+        # sum / len: numpy's mean of these two or three floats, bit for bit, without its overhead
+        return vals[0], vals[1], vals[2], (sum(norms) / len(norms) if norms else 0.5)
 
     def _round(self, cat: str) -> bool:
         fp = self.table.categories[cat].footprint
@@ -316,10 +317,10 @@ class Furnisher:
         """On top of a parent, next to what already stands there (``dense`` furnishing).
 
         Real surfaces carry several things (books, a lamp and a mug on one nightstand): every
-        candidate parent is tried, in random order; on each, a few random spots and then a grid
-        over its top find a spot clear of the objects already on it (1 cm apart), so a surface
-        fills up before an item is dropped.  The object shrinks to fit a small top, within
-        reason, as in :meth:`_on`.
+        candidate parent is tried, in random order; on each, a few random spots and then the
+        points of a grid over its top, in random order, find a spot clear of the objects already
+        on it (1 cm apart), so a surface fills up before an item is dropped.  The object
+        shrinks to fit a small top, within reason, as in :meth:`_on`.
         """
         cands = [f for f in ctx.floor if f.category in parents and f.top >= FREE_TOP]
         if not cands:
@@ -352,10 +353,13 @@ class Furnisher:
             if spot is None:
                 if not taken:
                     continue
-                free = [p for p in _grid(sx, sy, hx, hy) if _clear(par, p, hx, hy, inner, taken)]
-                if not free:
+                grid = _grid(sx, sy, hx, hy)
+                order = self.rng.permutation(len(grid))
+                spot = next(
+                    (grid[i] for i in order if _clear(par, grid[i], hx, hy, inner, taken)), None
+                )
+                if spot is None:
                     continue
-                spot = free[int(self.rng.integers(0, len(free)))]
             o.x, o.y = round(par.x + spot[0], 3), round(par.y + spot[1], 3)
             o.bottom = par.top
             o.top = round(par.top + h, 3)
