@@ -1,4 +1,14 @@
 # The package vocabulary. Canonical names are the keys; synonyms map onto them.
+# categories: 227 household object categories (the commonest of HM3D's and LangMap's), grouped
+#   by where they are usually found. `is_a: {broader: weight}` places a category under broader
+#   ones ("side table" is a "table"); the weight, in (0, 1], says how readily a person calls the
+#   narrower thing by the broader name (a side table plainly a table, 0.9; a nightstand less so,
+#   0.5; a kitchen island hardly, 0.3). A name is either a category or a synonym of one, never
+#   both; no synonym carries an attribute word ("wicker basket" is a basket, material wicker).
+#   The broader categories (table, seat, rack, heater, decoration) come after the kinds; door
+#   and window, structure rather than furniture, at the end.
+# confusable: groups of look-alikes a detector mixes up (a cushion for a pillow, a radiator for
+#   a heater), beyond what the hierarchy says.
 room_types:
   bedroom: {synonyms: [bed room, guest room, master bedroom]}
   bathroom: {synonyms: [bath room, restroom, washroom, toilet room]}
@@ -107,7 +117,7 @@ categories:
   tray: {synonyms: [serving tray]}
   tablecloth: {synonyms: [table cloth]}
   placemat: {synonyms: [place mat]}
-  fruit: {synonyms: [fruits, apple, apples, banana, bananas, orange fruit]}
+  fruit: {synonyms: [fruits, apple, apples, banana, bananas]}
   bread: {synonyms: [loaf, bread loaf]}
   wine rack: {synonyms: [wine shelf], is_a: {rack: 0.7}}
   # -- living / dining --------------------------------------------------------------------
