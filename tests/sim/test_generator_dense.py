@@ -27,7 +27,7 @@ from sapnav_bt.sim.house import House, HouseObject, house_to_dict
 CLASSIC = GeneratorConfig(furnishing="classic")
 DENSE = GeneratorConfig(furnishing="dense")
 HASHES = Path(__file__).with_name("data") / "classic_house_sha256.json"
-COMMON = ("chair", "pillow", "book", "picture", "plant", "light switch")
+COMMON = ("chair", "pillow", "book", "picture", "plant", "photo frame")
 
 
 def _sha(house: House) -> str:

@@ -103,7 +103,6 @@ categories:
   shower curtain: {w: [0.8, 1.5], d: [0.03, 0.05], h: [1.6, 1.9], colours: [white, blue, grey, green, pink, yellow], materials: [fabric, plastic], footprint: box, mount: [0.25, 0.4]}
   radiator: {w: [0.5, 1.4], d: [0.08, 0.12], h: [0.4, 0.7], colours: [white, grey, black, beige], materials: [metal], footprint: box, mount: [0.1, 0.2]}
   air conditioner: {w: [0.7, 1.0], d: [0.2, 0.3], h: [0.25, 0.32], colours: [white, grey, beige], materials: [plastic, metal], footprint: box, mount: [1.9, 2.1]}
-  light switch: {w: [0.08, 0.12], d: [0.01, 0.02], h: [0.08, 0.12], colours: [white, beige, grey, black], materials: [plastic, metal], footprint: box, mount: [1.0, 1.15]}
   towel rack: {w: [0.4, 0.7], d: [0.08, 0.12], h: [0.05, 0.6], colours: [grey, white, black, yellow], materials: [metal, wood], footprint: box, mount: [0.9, 1.2]}
   range hood: {w: [0.6, 0.9], d: [0.45, 0.5], h: [0.3, 0.6], colours: [grey, black, white], materials: [metal, glass], footprint: box, mount: [1.55, 1.7]}
   whiteboard: {w: [0.6, 1.2], d: [0.02, 0.03], h: [0.45, 0.9], colours: [white], materials: [plastic, metal], footprint: box, mount: [1.0, 1.3]}
@@ -518,7 +517,9 @@ rooms:
 # dense_rooms: the item lists of the dense world (GeneratorConfig.furnishing: dense, the
 # default), as full as real homes: furniture as in `rooms`, then the small things that stand on
 # it (books, lamps, mugs, photo frames, pillows, towels, toiletries, ...) and the things on the
-# walls and the floor (pictures, curtains, radiators, light switches, shoes, bags, baskets).
+# walls and the floor (pictures, curtains, radiators, shoes, bags, baskets). Light switches
+# and sockets (in the vocabulary) are left out: a few pixels even from a metre away, they would
+# make targets no camera resolves.
 # Palettes come from `rooms`. `rooms` above stays as it was: the classic world, byte for byte.
 dense_rooms:
   bedroom:
@@ -578,7 +579,6 @@ dense_rooms:
       - {category: radiator, p: 0.62, place: [wall_mounted]}
       - {category: air conditioner, p: 0.28, place: [wall_mounted]}
       - {category: wall lamp, p: 0.28, count: [1, 2], place: [wall_mounted]}
-      - {category: light switch, p: 0.8, place: [wall_mounted]}
   bathroom:
     items:
       - {category: toilet, p: 1.0, place: [against_wall]}
@@ -615,7 +615,6 @@ dense_rooms:
       - {category: shower curtain, p: 0.36, place: [wall_mounted]}
       - {category: radiator, p: 0.42, place: [wall_mounted]}
       - {category: picture, p: 0.18, place: [wall_mounted]}
-      - {category: light switch, p: 0.8, place: [wall_mounted]}
   kitchen:
     items:
       - {category: counter, p: 1.0, place: [against_wall]}
@@ -676,7 +675,6 @@ dense_rooms:
       - {category: tv, p: 0.16, place: [wall_mounted]}
       - {category: curtain, p: 0.31, place: [wall_mounted]}
       - {category: radiator, p: 0.47, place: [wall_mounted]}
-      - {category: light switch, p: 0.8, place: [wall_mounted]}
   living room:
     items:
       - {category: sofa, p: 1.0, place: [against_wall, along_wall]}
@@ -737,7 +735,6 @@ dense_rooms:
       - {category: wall lamp, p: 0.31, count: [1, 2], place: [wall_mounted]}
       - {category: radiator, p: 0.7, place: [wall_mounted]}
       - {category: air conditioner, p: 0.31, place: [wall_mounted]}
-      - {category: light switch, p: 0.85, place: [wall_mounted]}
   dining room:
     items:
       - {category: dining table, p: 1.0, place: [centre]}
@@ -775,7 +772,6 @@ dense_rooms:
       - {category: curtain, p: 0.71, count: [1, 2], place: [wall_mounted]}
       - {category: wall lamp, p: 0.24, count: [1, 2], place: [wall_mounted]}
       - {category: radiator, p: 0.62, place: [wall_mounted]}
-      - {category: light switch, p: 0.8, place: [wall_mounted]}
   office:
     items:
       - {category: desk, p: 1.0, place: [against_wall]}
@@ -826,7 +822,6 @@ dense_rooms:
       - {category: curtain, p: 0.51, place: [wall_mounted]}
       - {category: blind, p: 0.36, place: [wall_mounted]}
       - {category: radiator, p: 0.57, place: [wall_mounted]}
-      - {category: light switch, p: 0.85, place: [wall_mounted]}
   hallway:
     items:
       - {category: shoe rack, p: 0.6, place: [against_wall]}
@@ -862,7 +857,6 @@ dense_rooms:
       - {category: key holder, p: 0.37, place: [wall_mounted]}
       - {category: wall lamp, p: 0.25, count: [1, 2], place: [wall_mounted]}
       - {category: radiator, p: 0.44, place: [wall_mounted]}
-      - {category: light switch, p: 0.9, count: [1, 2], place: [wall_mounted]}
   laundry room:
     items:
       - {category: washing machine, p: 1.0, place: [against_wall]}
@@ -888,7 +882,6 @@ dense_rooms:
       - {category: soap dispenser, p: 0.17, place: [on:sink]}
       - {category: wall cabinet, p: 0.34, place: [wall_mounted]}
       - {category: radiator, p: 0.34, place: [wall_mounted]}
-      - {category: light switch, p: 0.85, place: [wall_mounted]}
   closet:
     items:
       - {category: shelf, p: 0.9, count: [1, 2], place: [against_wall]}
@@ -914,7 +907,6 @@ dense_rooms:
       - {category: shoe, p: 0.34, count: [1, 4], place: [on:shoe rack/shelf]}
       - {category: basket, p: 0.29, place: [on:shelf/dresser]}
       - {category: mirror, p: 0.4, place: [wall_mounted]}
-      - {category: light switch, p: 0.8, place: [wall_mounted]}
   nursery:
     items:
       - {category: crib, p: 1.0, place: [against_wall, along_wall]}
@@ -957,7 +949,6 @@ dense_rooms:
       - {category: curtain, p: 0.59, count: [1, 2], place: [wall_mounted]}
       - {category: radiator, p: 0.46, place: [wall_mounted]}
       - {category: wall lamp, p: 0.2, place: [wall_mounted]}
-      - {category: light switch, p: 0.8, place: [wall_mounted]}
   gym:
     items:
       - {category: exercise bike, p: 1.0, place: [against_wall, centre]}
@@ -986,7 +977,6 @@ dense_rooms:
       - {category: poster, p: 0.24, place: [wall_mounted]}
       - {category: radiator, p: 0.36, place: [wall_mounted]}
       - {category: air conditioner, p: 0.24, place: [wall_mounted]}
-      - {category: light switch, p: 0.85, place: [wall_mounted]}
   playroom:
     items:
       - {category: toy chest, p: 1.0, place: [against_wall]}
@@ -1023,7 +1013,6 @@ dense_rooms:
       - {category: clock, p: 0.29, place: [wall_mounted]}
       - {category: curtain, p: 0.58, place: [wall_mounted]}
       - {category: radiator, p: 0.43, place: [wall_mounted]}
-      - {category: light switch, p: 0.8, place: [wall_mounted]}
   library:
     items:
       - {category: bookshelf, p: 1.0, count: [2, 4], place: [against_wall]}
@@ -1056,7 +1045,6 @@ dense_rooms:
       - {category: curtain, p: 0.62, place: [wall_mounted]}
       - {category: wall lamp, p: 0.4, count: [1, 2], place: [wall_mounted]}
       - {category: radiator, p: 0.54, place: [wall_mounted]}
-      - {category: light switch, p: 0.8, place: [wall_mounted]}
   garage:
     items:
       - {category: tool cabinet, p: 0.8, place: [against_wall]}
@@ -1078,4 +1066,3 @@ dense_rooms:
       - {category: box, p: 0.39, count: [1, 3], place: [on:shelf/cabinet]}
       - {category: tin can, p: 0.22, place: [on:shelf/workbench]}
       - {category: clock, p: 0.17, place: [wall_mounted]}
-      - {category: light switch, p: 0.85, place: [wall_mounted]}
