@@ -8,6 +8,11 @@ cached episode files and result folders of the old version are not mistaken for 
 ``suite_episodes(suite, cache_dir)`` generates the episodes once and caches them to
 ``<cache_dir>/episodes.jsonl`` (with ``<cache_dir>/suite.json`` naming the suite and version);
 reruns read the cache instead of regenerating.
+
+Version 2 (2026-12-20, issue 14): the dense generated world (``sim.furnishing: dense``, 227
+categories), goals through the category hierarchy and relations, view points from the camera's
+ray-cast visible surface. Version 1's episodes come back with ``sim.furnishing: classic`` and
+the code of commit ``bcb1921``.
 """
 
 from __future__ import annotations
@@ -77,7 +82,7 @@ SUITES: dict[str, Suite] = {
     for s in (
         Suite(
             name="smoke",
-            version=1,
+            version=2,
             house_seeds=(0, 1),
             per_level=1,
             episode_seed=0,
@@ -88,7 +93,7 @@ SUITES: dict[str, Suite] = {
         ),
         Suite(
             name="dev",
-            version=1,
+            version=2,
             house_seeds=tuple(range(100, 125)),
             per_level=2,
             episode_seed=1,
@@ -99,7 +104,7 @@ SUITES: dict[str, Suite] = {
         ),
         Suite(
             name="full",
-            version=1,
+            version=2,
             house_seeds=tuple(range(1000, 1130)),
             per_level=2,
             episode_seed=2,
@@ -130,13 +135,14 @@ def get_suite(name: str) -> Suite:
 def generate_suite_episodes(suite: Suite, base: SapNavConfig | None = None) -> list[Episode]:
     """Generate ``suite``'s episodes (deterministic: same suite, same episodes, same order)."""
     from ..perception.parser import RuleBasedParser
-    from ..sim.generator import generate_house
+    from ..sim.generator import GeneratorConfig, generate_house
 
     cfg = suite.config(base)
+    gen_cfg = GeneratorConfig(furnishing=cfg.sim.furnishing)
     parse = RuleBasedParser().parse  # every instruction is read back before it is kept
     episodes: list[Episode] = []
     for seed in suite.house_seeds:
-        house = generate_house(seed)
+        house = generate_house(seed, gen_cfg)
         made = generate_episodes(
             house,
             suite.per_level,

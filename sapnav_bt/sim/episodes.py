@@ -29,8 +29,9 @@ attributes and no structured relations (episode files written before relations e
 
 View points are positions on a 0.25 m lattice (as HM3D-OVON's) that are navigable, within
 1.0 m of a target's footprint and from which the camera sees enough of it
-(``sim/visibility.py``: ray-cast samples of its exposed surface, ``MIN_VIEW_PIXELS``).  Start poses lie 1–30 m geodesic
-from the nearest view point, most of them in a room that holds no target.
+(``sim/visibility.py``: ray-cast samples of its exposed surface, ``MIN_VIEW_PIXELS``).
+Start poses lie 1–30 m geodesic from the nearest view point, most of them in a room that
+holds no target.
 """
 
 from __future__ import annotations
