@@ -308,13 +308,27 @@ class HouseRef(_Frozen):
 
     seed: int | None = None
     path: str | None = None
+    furnishing: Literal["classic", "dense"] | None = None
+    """For a seed: how the generator furnished the house (``SimConfig.furnishing``). ``None``
+    in a reference made in code means the run's configuration decides; an episode or mission
+    file without it was written before the dense world existed, and its loader reads it as
+    ``classic`` (:func:`adopt_classic_furnishing`), so old files keep meaning their houses."""
     _root: str | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _one(self) -> HouseRef:
         if (self.seed is None) == (self.path is None):
             raise ValueError("give exactly one of seed or path")
+        if self.furnishing is not None and self.seed is None:
+            raise ValueError("furnishing applies to a generated house (a seed), not a file")
         return self
+
+    @model_serializer(mode="wrap")
+    def _drop_unset(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        data: dict[str, Any] = handler(self)
+        if data.get("furnishing") is None:
+            data.pop("furnishing", None)
+        return data
 
     @property
     def root(self) -> str | None:
@@ -330,7 +344,8 @@ class HouseRef(_Frozen):
     def key(self) -> str:
         """A short stable identifier (the root included, so two datasets never share one)."""
         if self.seed is not None:
-            return f"seed:{self.seed}"
+            tail = f":{self.furnishing}" if self.furnishing is not None else ""
+            return f"seed:{self.seed}{tail}"
         return f"file:{self.path}" if self._root is None else f"file:{self._root}::{self.path}"
 
 
@@ -470,3 +485,16 @@ class EpisodeResult(_Frozen):
     wall_time_s: float = 0.0
 
     model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=True)
+
+
+def adopt_classic_furnishing(records: list[tuple[str, Any]]) -> int:
+    """Mark seed houses of ``(where, record)`` pairs read from an episode or mission file
+    without ``house.furnishing`` as ``classic`` (files written before the dense world);
+    returns how many were marked."""
+    n = 0
+    for _where, rec in records:
+        house = rec.get("house") if isinstance(rec, dict) else None
+        if isinstance(house, dict) and house.get("seed") is not None and "furnishing" not in house:
+            house["furnishing"] = "classic"
+            n += 1
+    return n

@@ -204,10 +204,13 @@ class Vocabulary:
     def covers(self, general: str, specific: str) -> bool:
         """Whether a request for ``general`` accepts a ``specific`` ("table" covers "desk").
 
-        True when they are the same category or ``general`` is an ancestor of ``specific``.
+        True when they are the same category, or ``general`` is an ancestor of ``specific``
+        through links whose weight product is at least :data:`COVERS_MIN_WEIGHT`: a person
+        asked for "the table" accepts a desk (0.6) or a nightstand (0.5), not a TV stand or a
+        kitchen island (0.3), which the hierarchy still relates for graded similarity.
         """
         g, s = self.canonical_category(general), self.canonical_category(specific)
-        return g == s or g in self._ancestor_weights(s)
+        return g == s or self._ancestor_weights(s).get(g, 0.0) >= COVERS_MIN_WEIGHT
 
     def similarity(self, prompt: str, category: str) -> float:
         """How strongly a text prompt for ``prompt`` matches an object of ``category``, in [0, 1].
@@ -234,6 +237,8 @@ class Vocabulary:
         return best
 
 
+COVERS_MIN_WEIGHT = 0.5
+"""The weakest is_a path that still makes the narrower thing an answer to the broader name."""
 NARROWER_PROMPT = 0.7
 """Discount when a prompt is narrower than the object ("side table" asked, a plain table seen)."""
 SIBLING = 0.6

@@ -34,7 +34,15 @@ from ..core.records import (
     relative_house_paths,
     validate_records,
 )
-from ..core.types import Episode, EpisodeResult, Goal, Granularity, HouseRef, Pose
+from ..core.types import (
+    Episode,
+    EpisodeResult,
+    Goal,
+    Granularity,
+    HouseRef,
+    Pose,
+    adopt_classic_furnishing,
+)
 from ..trees.agent import NavAgent
 from .metrics import aggregate
 from .runner import StepCallback, run_episode
@@ -264,6 +272,8 @@ def load_missions(path: str | Path) -> list[Mission]:
             )
 
     records = read_records(p, "missions", MissionFileError, check_header=header)
+    if adopt_classic_furnishing(records):
+        log.info("%s: seed houses without 'furnishing' read as classic (an older file)", p)
     missions = validate_records(
         records, Mission, lambda m: m.mission_id, MissionFileError, p, "mission_id"
     )
@@ -302,7 +312,8 @@ def _sim_world(env: Any, ref: HouseRef, house: Any, config: SapNavConfig) -> tup
     from ..sim.navgrid import NavGrid
     from ..sim.raster import rasterize_cached
 
-    house = house if house is not None else default_house_loader(ref, config.sim.furnishing)
+    furnishing = ref.furnishing or config.sim.furnishing
+    house = house if house is not None else default_house_loader(ref, furnishing)
     raster = rasterize_cached(house, config.sim.resolution)
     return house, NavGrid.from_raster(raster, agent_radius=config.agent.radius)
 

@@ -147,7 +147,7 @@ def generate_suite_episodes(suite: Suite, base: SapNavConfig | None = None) -> l
             house,
             suite.per_level,
             seed=suite.house_episode_seed(seed),
-            house_ref=HouseRef(seed=seed),
+            house_ref=HouseRef(seed=seed, furnishing=cfg.sim.furnishing),
             config=cfg,
             parser=parse,
         )

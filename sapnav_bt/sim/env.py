@@ -63,9 +63,13 @@ class SimPrivileged:
 
 
 def default_house_loader(ref: HouseRef, furnishing: str = "dense") -> House:
-    """Generate a house from its seed (furnished ``furnishing``: ``dense`` or ``classic``,
-    ``SimConfig.furnishing``), or read it from its file."""
+    """Generate a house from its seed, or read it from its file.
+
+    A seed house is furnished as its reference says (``HouseRef.furnishing``: episode files
+    record it), else as ``furnishing`` (``SimConfig.furnishing``: ``dense`` or ``classic``).
+    """
     if ref.seed is not None:
+        furnishing = ref.furnishing or furnishing
         from .generator import (  # type: ignore[import-not-found,unused-ignore]
             GeneratorConfig,
             generate_house,

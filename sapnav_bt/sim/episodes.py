@@ -65,6 +65,7 @@ from ..core.types import (
     HouseRef,
     Pose,
     Relation,
+    adopt_classic_furnishing,
 )
 from ..core.vocabulary import Vocabulary, load_vocabulary
 from .house import House, HouseObject
@@ -232,8 +233,9 @@ class GroundTruth:
             return self.own_attribute(obj, attr)
         kind = attr.relation or "near"
         if legacy and kind == "near":
-            cats = self.covered(attr.value)
-            return any(o.category in cats and _near(obj, o) for o in self.house.objects)
+            # the first generator's anchor: exactly that category (old files keep meaning it)
+            cat = self.vocabulary.canonical_category(attr.value)
+            return any(o.category == cat and _near(obj, o) for o in self.house.objects)
         anchor = Anchor(category=attr.value)
         if kind == "between":  # a lone flat "between": the other anchor may be anything
             others = [o for o in self.room_objects(obj.room) if o.id != obj.id]
@@ -867,7 +869,9 @@ def generate_episodes(
     if house_ref is None:
         if house.seed is None:
             raise ValueError("house has no seed: pass house_ref=HouseRef(path=...)")
-        house_ref = HouseRef(seed=house.seed)
+        house_ref = HouseRef(seed=house.seed, furnishing=cfg.sim.furnishing)
+    elif house_ref.seed is not None and house_ref.furnishing is None:
+        house_ref = house_ref.model_copy(update={"furnishing": cfg.sim.furnishing})
     rng = np.random.default_rng(seed)
     scene = _scene(house, cfg)
     makers: dict[
@@ -1227,6 +1231,8 @@ def load_episodes(path: str | Path) -> list[Episode]:
     path it names (:func:`_adopt_old_house_paths`)."""
     records = read_records(path, "episodes", EpisodeFileError)
     _adopt_old_house_paths(records, path)
+    if adopt_classic_furnishing(records):
+        log.info("%s: seed houses without 'furnishing' read as classic (an older file)", path)
     episodes = validate_records(
         records, Episode, lambda e: e.episode_id, EpisodeFileError, path, "episode_id"
     )
@@ -1312,8 +1318,15 @@ def episode_for_goal(
     info: dict[str, Any] = {}
     if region is not None:
         info = {"region_has": region.as_info()}
+    furnishing = (config or SapNavConfig()).sim.furnishing
     if house_ref is None:
-        house_ref = HouseRef(seed=house.seed) if house.seed is not None else HouseRef(path="?")
+        house_ref = (
+            HouseRef(seed=house.seed, furnishing=furnishing)
+            if house.seed is not None
+            else HouseRef(path="?")
+        )
+    elif house_ref.seed is not None and house_ref.furnishing is None:
+        house_ref = house_ref.model_copy(update={"furnishing": furnishing})
     return Episode(
         episode_id=f"{house.name}-custom-{seed}",
         house=house_ref,

@@ -32,6 +32,7 @@ V = vocab(
         "side table": {"is_a": {"table": 0.9}, "synonyms": ["end table"]},
         "coffee table": {"is_a": {"table": 0.85}},
         "desk": {"is_a": {"table": 0.6}},
+        "tv stand": {"is_a": {"table": 0.3}},
         "seat": {"is_a": ["furniture"]},
         "chair": {"is_a": ["seat"]},
         "mug": {},
@@ -44,7 +45,7 @@ V = vocab(
 def test_parents_ancestors_descendants() -> None:
     assert V.parents("end tables") == ("table",)
     assert V.ancestors("side table") == {"table", "furniture"}
-    assert V.descendants("table") == {"side table", "coffee table", "desk"}
+    assert V.descendants("table") == {"side table", "coffee table", "desk", "tv stand"}
     assert V.descendants("furniture") >= {"table", "desk", "chair", "seat"}
     assert V.parents("mug") == ()
 
@@ -56,6 +57,10 @@ def test_covers_goes_down_the_hierarchy_only() -> None:
     assert not V.covers("desk", "table")
     assert not V.covers("seat", "desk")
     assert not V.covers("mug", "cup")
+    # a weak link relates for similarity but is not an answer to the broader name
+    assert not V.covers("table", "tv stand")
+    assert "tv stand" in V.descendants("table")
+    assert V.similarity("table", "tv stand") == pytest.approx(0.3)
 
 
 def test_similarity_is_graded() -> None:

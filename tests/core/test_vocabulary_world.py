@@ -29,7 +29,7 @@ def test_at_least_200_distinct_categories_with_the_household_things() -> None:
     ("general", "kinds"),
     [
         ("table", ["dining table", "side table", "coffee table", "desk", "nightstand",
-                   "kitchen island", "console table"]),
+                   "console table"]),
         ("seat", ["chair", "sofa", "armchair", "stool", "bench", "office chair", "ottoman"]),
         ("lamp", ["ceiling lamp", "wall lamp", "floor lamp", "table lamp", "desk lamp",
                   "chandelier"]),
@@ -54,6 +54,9 @@ def test_weights_grade_how_readily_the_broader_name_is_used() -> None:
     assert s("seat", "chair") > s("seat", "sofa")
     assert s("lamp", "chandelier") == pytest.approx(0.8 * 0.9)  # through ceiling lamp
     assert s("table", "bed") == 0.0
+    # weak links (below COVERS_MIN_WEIGHT) relate for similarity, not as answers
+    for weak in ("kitchen island", "tv stand"):
+        assert weak in V.descendants("table") and not V.covers("table", weak)
 
 
 def test_hypernyms_left_the_synonyms_and_names_are_unambiguous() -> None:

@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from sapnav_bt.core.types import Anchor, AttributeSpec, Episode, Goal, Granularity, Relation
-from sapnav_bt.core.vocabulary import Vocabulary
+from sapnav_bt.core.vocabulary import Vocabulary, load_vocabulary
 from sapnav_bt.perception import lexicon
 from sapnav_bt.perception.parser import RuleBasedParser
 from sapnav_bt.sim import episodes as episodes_mod
@@ -35,7 +35,7 @@ from sapnav_bt.sim.episodes import (
     rooms_matching_region,
     save_episodes,
 )
-from sapnav_bt.sim.generator import generate_house
+from sapnav_bt.sim.generator import GeneratorConfig, generate_house
 from sapnav_bt.sim.house import Area, House, HouseObject, Room, save_house
 from sapnav_bt.sim.relations import relation_holds
 
@@ -250,10 +250,13 @@ def test_old_near_goals_match_what_the_first_generator_matched() -> None:
     centre is within 1.5 m of another object of the reference category, anywhere."""
     import math
 
-    house = generate_house(5)
+    house = generate_house(5, GeneratorConfig(furnishing="classic"))  # the first world
     cats = sorted({o.category for o in house.objects})
+    voc = load_vocabulary()
     n = 0
     for cat in cats:
+        if any(c != cat and voc.covers(cat, c) for c in cats):
+            continue  # "cabinet" now also means a wardrobe: targets follow the hierarchy
         for ref in cats:
             if ref == cat:
                 continue
@@ -283,7 +286,10 @@ def test_recorded_dev_episodes_still_mean_their_targets() -> None:
     n = 0
     for e in eps[:40]:
         assert e.house.seed is not None
-        h = houses.setdefault(e.house.seed, generate_house(e.house.seed))
+        assert e.house.furnishing == "classic"  # a file from before the field
+        h = houses.setdefault(
+            e.house.seed, generate_house(e.house.seed, GeneratorConfig(furnishing="classic"))
+        )
         ids = matching_targets(h, e.goal)
         reachable = [i for i in ids if i in e.target_ids]
         assert reachable == list(e.target_ids), e.instruction
@@ -314,11 +320,12 @@ def test_the_hierarchy_decides_what_a_category_and_an_anchor_accept() -> None:
     # an anchor "seat" accepts the armchair and the sofa
     between = _goal("stool", relations=(_rel("between", "seat", "seat"),))
     assert truth.targets(between) == ["stool_mid"]
-    assert GroundTruth(h).targets(between) == []  # the plain vocabulary has no "seat"
+    # the package vocabulary has its own "seat" (issue 14's 227 categories): the same answer
+    assert GroundTruth(h).targets(between) == ["stool_mid"]
     # a phrase outside the vocabulary accepts what its matches cover
     oov = Goal(granularity=Granularity.SCENE, category="reading seat", vocabulary_matches=("seat",))
     assert sorted(truth.targets(oov)) == ["armchair", "sofa", "stool_mid"]
-    none = Goal(granularity=Granularity.SCENE, category="bath vanity")
+    none = Goal(granularity=Granularity.SCENE, category="hammock")
     assert truth.targets(none) == []
 
 
@@ -328,8 +335,8 @@ def test_generated_instances_count_every_object_their_category_covers(
     voc = _hierarchy()
     monkeypatch.setattr(episodes_mod, "load_vocabulary", lambda: voc)
     checked = 0
-    for seed in (0, 4, 7, 8):  # houses with cabinets and a filing cabinet
-        house = generate_house(seed)
+    for seed in (0, 4, 7, 8):  # classic houses with cabinets and a filing cabinet
+        house = generate_house(seed, GeneratorConfig(furnishing="classic"))
         truth = GroundTruth(house, voc)
         cabinets = {o.id for o in house.objects if voc.covers("cabinet", o.category)}
         assert any(house.object(i).category == "filing cabinet" for i in cabinets)
@@ -478,7 +485,7 @@ def test_unsatisfiable_goals_say_what_was_not_found() -> None:
         return str(info.value)
 
     assert "it has no 'piano'; it has" in why("Find the piano")
-    assert "not in the simulator's vocabulary" in why("Find the bath vanity")
+    assert "not in the simulator's vocabulary" in why("Find the hammock")
     assert "no lamp there is red" in why("Find the red lamp")
     assert "no lamp there stands on the red nightstand" in why(
         "Find the lamp on the red nightstand"

@@ -112,12 +112,10 @@ class PromptMatcher:
         if hit is not None:
             return hit
         voc = self.vocabulary
-        related = (
-            prompt == category
-            or voc.covers(prompt, category)
-            or voc.covers(category, prompt)
-            or bool(voc.ancestors(prompt) & voc.ancestors(category))
-        )
+        up_c, up_p = voc.ancestors(category), voc.ancestors(prompt)
+        # any is_a path relates them, weak ones included: a "table" prompt fires weakly on a
+        # TV stand though a request for a table would not accept one (Vocabulary.covers)
+        related = prompt == category or prompt in up_c or category in up_p or bool(up_p & up_c)
         s = voc.similarity(prompt, category) if related else 0.0
         self._hier[key] = s
         return s
