@@ -174,11 +174,11 @@ def test_sim_show_list_and_unsatisfiable_instructions_say_what_the_house_has(
     assert listing.startswith("house-4: 12 rooms") and "bottle" in listing and "m²)" in listing
     assert main(["run", "--house", "4", "--instruction", "find the piano"]) == 2
     err = capsys.readouterr().err
-    assert "it has no 'piano'; it has" in err and "bottle ×3" in err and "--list" in err
+    assert "it has no 'piano'; it has" in err and "bottle ×2" in err and "--list" in err
     args = ["run", "--house", "4", "--instruction", "find the red bottle in my bedroom"]
     assert main(args) == 2
     err = capsys.readouterr().err
-    assert "red bottle in the dining room" in err
+    assert "red bottle in the kitchen" in err  # the README's next command finds it there
     assert main(["sim", "show", "4"]) == 2  # neither --out nor --list
 
 

@@ -14,17 +14,22 @@ from sapnav_bt.core.config import SapNavConfig
 from sapnav_bt.core.types import Action, Episode, EpisodeResult, Granularity, Observation
 from sapnav_bt.robot.profile import RobotProfile
 
-CFG = SapNavConfig.from_dict({"camera": {"width": 160, "height": 120}})
+# the bridge tests pin the classic world: their short, easy reference episode is one of its
+# houses (the bridge, not the world, is under test)
+CFG = SapNavConfig.from_dict(
+    {"camera": {"width": 160, "height": 120}, "sim": {"furnishing": "classic"}}
+)
 
 
 @cache
 def easy_episode() -> Episode:
-    """'Find the dishwasher' in house 1, 2.1 m away: 28 steps for the vlfm tree."""
+    """'Find the trash can' in classic house 1, 2.6 m away (a short, easy episode)."""
     from sapnav_bt.sim.episodes import generate_episodes
-    from sapnav_bt.sim.generator import generate_house
+    from sapnav_bt.sim.generator import GeneratorConfig, generate_house
 
-    eps = generate_episodes(generate_house(1), 3, seed=1, config=CFG, levels=(Granularity.SCENE,))
-    return eps[2]
+    house = generate_house(1, GeneratorConfig(furnishing="classic"))
+    eps = generate_episodes(house, 5, seed=1, config=CFG, levels=(Granularity.SCENE,))
+    return eps[4]
 
 
 @dataclass(frozen=True)

@@ -106,7 +106,10 @@ def _free_port() -> int:
 
 def _files(tmp_path: Path) -> tuple[str, str]:
     cfg = tmp_path / "small.yaml"
-    cfg.write_text("camera: {width: 160, height: 120}\n", encoding="utf-8")
+    # the classic world, as the other bridge tests (conftest.CFG)
+    cfg.write_text(
+        "camera: {width: 160, height: 120}\nsim: {furnishing: classic}\n", encoding="utf-8"
+    )
     prof = tmp_path / "robot.yaml"
     prof.write_text(
         "camera: {min_depth: 0.5, max_depth: 5.0}\n"
@@ -159,11 +162,13 @@ def test_replay_command_writes_a_recording(
     from sapnav_bt.robot.profile import load_profile
     from sapnav_bt.sim.env import SimEnv
     from sapnav_bt.sim.episodes import generate_episodes
-    from sapnav_bt.sim.generator import generate_house
+    from sapnav_bt.sim.generator import GeneratorConfig, generate_house
 
     cfg_file, prof = _files(tmp_path)
     cfg = SapNavConfig.from_yaml(cfg_file)
-    ep = generate_episodes(generate_house(1), 1, seed=0, config=cfg)[0]
+    ep = generate_episodes(
+        generate_house(1, GeneratorConfig(furnishing="classic")), 1, seed=0, config=cfg
+    )[0]
     env = SimEnv(cfg)
     obs = env.reset(ep)
     with BagWriter(tmp_path / "bag", load_profile(prof), storage="mcap") as bag:
@@ -257,7 +262,7 @@ def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(tmp_path: Path, vlm:
     from sapnav_bt.robot.profile import RobotProfile
     from sapnav_bt.sim.env import SimEnv
     from sapnav_bt.sim.episodes import generate_episodes
-    from sapnav_bt.sim.generator import generate_house
+    from sapnav_bt.sim.generator import GeneratorConfig, generate_house
 
     cfg_file, _ = _files(tmp_path)
     prof = tmp_path / "slow.yaml"  # timed 1 s moves: the interrupt lands inside one
@@ -267,7 +272,9 @@ def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(tmp_path: Path, vlm:
         encoding="utf-8",
     )
     cfg = SapNavConfig.from_yaml(cfg_file)
-    ep = generate_episodes(generate_house(1), 1, seed=0, config=cfg)[0]
+    ep = generate_episodes(
+        generate_house(1, GeneratorConfig(furnishing="classic")), 1, seed=0, config=cfg
+    )[0]
     server = LoopbackRosbridge(SimEnv(cfg), ep, RobotProfile.from_yaml(prof)).start()
     args = ["robot", "--rosbridge", server.url, "--instruction", "find the tv"]
     # the sapnav command in its own process, with the same blind stand-ins as the vlm fixture

@@ -11,6 +11,7 @@ import pytest
 
 from sapnav_bt.core import Episode, EpisodeFileError, Granularity
 from sapnav_bt.core.config import SapNavConfig
+from sapnav_bt.core.vocabulary import load_vocabulary
 from sapnav_bt.perception.parser import RuleBasedParser
 from sapnav_bt.sim.episodes import (
     _distance_to_polygon,
@@ -56,7 +57,8 @@ def test_targets_are_exactly_the_matching_instances() -> None:
 def test_level_conditions_hold() -> None:
     for house, ep in _all():
         cat = ep.goal.category
-        objs = [o for o in house.objects if o.category == cat]
+        voc = load_vocabulary()  # "table" counts every kind it covers (issue 14)
+        objs = [o for o in house.objects if voc.covers(cat, o.category)]
         if ep.granularity == Granularity.ROOM:
             types = {object_room_type(house, o) for o in objs}
             assert len(types) >= 2, "the category must also exist in rooms of other types"

@@ -10,7 +10,7 @@ import pytest
 from sapnav_bt.core.config import CameraConfig
 from sapnav_bt.core.types import Pose
 from sapnav_bt.sim.episodes import VIEW_POINT_RADIUS, view_points_for
-from sapnav_bt.sim.generator import generate_house
+from sapnav_bt.sim.generator import GeneratorConfig, generate_house
 from sapnav_bt.sim.house import House
 from sapnav_bt.sim.navgrid import NavGrid
 from sapnav_bt.sim.raster import rasterize
@@ -80,17 +80,20 @@ def test_high_surface_objects_get_view_points() -> None:
     assert all(_best_pixels(ren, raster, mug, x, y) > 0 for x, y in vps)
 
 
-def test_generated_share_with_view_points() -> None:
-    """On generated houses nearly every object is a possible target (it was 91 %)."""
+@pytest.mark.parametrize(("furnishing", "floor"), [("classic", 0.93), ("dense", 0.9)])
+def test_generated_share_with_view_points(furnishing: str, floor: float) -> None:
+    """On generated houses nearly every object is a possible target: classic was 91 % with
+    the old view points, 94 % with these; dense (many small things on high shelves and
+    counters) measured 91.7 % on these four seeds."""
     tot = seen = 0
     for seed in range(4):
-        house = generate_house(seed)
+        house = generate_house(seed, GeneratorConfig(furnishing=furnishing))  # type: ignore[arg-type]
         raster = rasterize(house)
         nav = NavGrid.from_raster(raster, agent_radius=0.18)
         for o in house.objects:
             tot += 1
             seen += bool(view_points_for(raster, nav, o, radius=VIEW_POINT_RADIUS))
-    assert seen / tot >= 0.93
+    assert seen / tot >= floor
 
 
 def test_wall_mounted_off_its_wall_has_no_surface(two_room_dict: dict) -> None:  # type: ignore[type-arg]

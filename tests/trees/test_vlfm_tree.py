@@ -8,16 +8,20 @@ from sapnav_bt.eval.runner import run_episode
 from sapnav_bt.perception.sim.factory import make_sim_suite
 from sapnav_bt.sim.env import SimEnv
 from sapnav_bt.sim.episodes import generate_episodes
-from sapnav_bt.sim.generator import generate_house
+from sapnav_bt.sim.generator import GeneratorConfig, generate_house
 from sapnav_bt.trees import build_tree, tree_names
 from sapnav_bt.trees.agent import NavAgent
 
-CFG = SapNavConfig.from_dict({"camera": {"width": 320, "height": 240}})
+CLASSIC = GeneratorConfig(furnishing="classic")
+# the classic world: these are its easy and impossible episodes (the tree is under test)
+CFG = SapNavConfig.from_dict(
+    {"camera": {"width": 320, "height": 240}, "sim": {"furnishing": "classic"}}
+)
 
 
 def _scene_episode(seed: int, index: int):  # type: ignore[no-untyped-def]
     eps = generate_episodes(
-        generate_house(seed), 3, seed=seed, config=CFG, levels=(Granularity.SCENE,)
+        generate_house(seed, CLASSIC), 5, seed=seed, config=CFG, levels=(Granularity.SCENE,)
     )
     return eps[index]
 
@@ -33,7 +37,7 @@ def test_vlfm_is_registered_for_every_level() -> None:
 
 
 def test_vlfm_succeeds_on_an_easy_episode() -> None:
-    ep = _scene_episode(1, 2)  # "Find the dishwasher", 2.1 m away
+    ep = _scene_episode(1, 4)  # "Find the trash can", 2.6 m away
     env = SimEnv(CFG)
     with NavAgent("vlfm", make_sim_suite("realistic"), env.intrinsics, CFG) as agent:
         r = run_episode(env, agent, ep)
@@ -45,7 +49,7 @@ def test_vlfm_succeeds_on_an_easy_episode() -> None:
 
 def test_vlfm_fails_cleanly_on_an_impossible_episode() -> None:
     ep = _scene_episode(5, 1)
-    house = generate_house(5)
+    house = generate_house(5, CLASSIC)
     absent = "piano"
     assert not house.objects_of(absent)
     ep = ep.model_copy(update={"instruction": f"Find the {absent}", "max_steps": 200})

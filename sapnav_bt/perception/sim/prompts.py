@@ -105,8 +105,13 @@ class PromptMatcher:
 
     # -- similarity -----------------------------------------------------------------------
     def hierarchy_similarity(self, prompt: str, category: str) -> float:
-        """``Vocabulary.similarity`` of two vocabulary categories where the hierarchy relates
-        them (same, broader, narrower, siblings), else 0 (confusability is modelled apart)."""
+        """``Vocabulary.similarity`` of two vocabulary categories where one names the other
+        (same, broader, narrower), else 0.
+
+        Siblings ("sofa" asked, an armchair seen) are look-alikes, not names of one thing:
+        the detector's confusion model covers them, with the distance dependence a real
+        detector shows (up close it tells an armchair from a sofa); counting them here too
+        would add a confusion that does not fall with distance."""
         key = (prompt, category)
         hit = self._hier.get(key)
         if hit is not None:
@@ -115,7 +120,7 @@ class PromptMatcher:
         up_c, up_p = voc.ancestors(category), voc.ancestors(prompt)
         # any is_a path relates them, weak ones included: a "table" prompt fires weakly on a
         # TV stand though a request for a table would not accept one (Vocabulary.covers)
-        related = prompt == category or prompt in up_c or category in up_p or bool(up_p & up_c)
+        related = prompt == category or prompt in up_c or category in up_p
         s = voc.similarity(prompt, category) if related else 0.0
         self._hier[key] = s
         return s

@@ -23,7 +23,7 @@ from ..answers import SceneLogits
 from .config import SimPerceptionConfig, falloff, rise
 from .evidence import EvidenceCache, answer_rng, load_room_evidence, require_privileged
 from .prompts import Prompt, PromptMatcher, goal_hints, prompt_matcher
-from .vlm import _words, find_category, find_room_type
+from .vlm import find_category, find_room_type, text_words
 
 if TYPE_CHECKING:
     from ...sim.render import FrameStats
@@ -131,9 +131,9 @@ class SimImageTextScorer:
         mapping of that phrase), else ``None``."""
         if hit is not None:
             return pm.resolve(hit[0])
-        words = f" {' '.join(_words(text))} "
+        words = f" {' '.join(text_words(text))} "
         for phrase, matches in goal_hints(require_privileged(observation).episode.goal).items():
-            if f" {' '.join(_words(phrase))} " in words:
+            if f" {' '.join(text_words(phrase))} " in words:
                 return pm.resolve(phrase, matches)
         return None
 

@@ -51,7 +51,7 @@ F64 = npt.NDArray[np.float64]
 # -- phrases --------------------------------------------------------------------------------
 
 
-def _words(text: str) -> list[str]:
+def text_words(text: str) -> list[str]:
     cleaned = "".join(ch if ch.isalnum() else " " for ch in text.lower())
     return cleaned.split()
 
@@ -62,7 +62,7 @@ def _category_phrases() -> dict[tuple[str, ...], str]:
     table: dict[tuple[str, ...], str] = {}
     for cat, syns in voc.category_synonyms.items():
         for name in (cat, *syns):
-            table[tuple(_words(name))] = cat
+            table[tuple(text_words(name))] = cat
     return table
 
 
@@ -72,7 +72,7 @@ def _room_phrases() -> dict[tuple[str, ...], str]:
     table: dict[tuple[str, ...], str] = {}
     for room, syns in voc.room_synonyms.items():
         for name in (room, *syns):
-            table[tuple(_words(name))] = room
+            table[tuple(text_words(name))] = room
     return table
 
 
@@ -101,13 +101,13 @@ def find_category(text: str) -> tuple[str, int, int] | None:
     Memoised: the same few texts are scored every step, and the answer (an immutable tuple)
     depends only on the text and the package vocabulary.
     """
-    return _longest_match(_words(text), _category_phrases())
+    return _longest_match(text_words(text), _category_phrases())
 
 
 @lru_cache(maxsize=4096)
 def find_room_type(text: str) -> str | None:
     """The room type named in ``text``, if any (memoised like :func:`find_category`)."""
-    words = _words(text)
+    words = text_words(text)
     cat = find_category(text)
     if cat is not None:  # "kitchen island" names a category, not the kitchen
         words = [*words[: cat[1]], "_", *words[cat[2] :]]
@@ -127,7 +127,7 @@ def parse_description(text: str) -> tuple[str, dict[str, str]]:
             f"region description {text!r} names no known category", field="description"
         )
     cat, i0, i1 = hit
-    words = _words(text)
+    words = text_words(text)
     attrs: dict[str, str] = {}
     for w in words[:i0] + words[i1:]:
         if w in voc.colours:
