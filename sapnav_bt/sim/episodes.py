@@ -77,6 +77,8 @@ from .visibility import MIN_VIEW_PIXELS, surface_samples, visible_pixels
 log = logging.getLogger(__name__)
 
 ATTRIBUTE_KINDS = ("colour", "material", "size", "shape")
+WHERE_LIMIT = 8
+"""How many matching objects an "unsatisfiable instruction" error lists by name."""
 RELATION_RADIUS = 1.5
 """m: centre distance of the first generator's "near the X" — kept only for goals written
 before structured relations existed (a flat ``near`` attribute and no ``Goal.relations``)."""
@@ -1378,8 +1380,12 @@ def _unsatisfiable(
                 else " (not in the simulator's vocabulary, and no category of it fits)"
             )
         return f"{head}: it has no {goal.category!r}{note}; it has {category_summary(house)} {see}"
-    where = "; ".join(
-        w for c in sorted({o.category for o in objs}) if (w := where_category_is(house, c))
+    # the named category first, then the kinds it covers; a dense house can hold a dozen
+    # shampoos under "bottle", so the list stops at WHERE_LIMIT (the --list shows them all)
+    kinds = sorted({o.category for o in objs}, key=lambda c: (c != goal.category, c))
+    places = [p for c in kinds if (w := where_category_is(house, c)) for p in w.split("; ")]
+    where = "; ".join(places[:WHERE_LIMIT]) + (
+        f"; … and {len(places) - WHERE_LIMIT} more" if len(places) > WHERE_LIMIT else ""
     )
     in_place = list(objs)
     if goal.granularity in (Granularity.ROOM, Granularity.REGION):

@@ -493,6 +493,23 @@ def test_unsatisfiable_goals_say_what_was_not_found() -> None:
     assert "no cup there stands on the sofa" in why("Find the cup on the sofa")
 
 
+def test_an_unsatisfiable_error_lists_at_most_a_few_objects_named_kind_first() -> None:
+    """A dense house holds many kinds of "bottle": the error names the bottles first and
+    stops at WHERE_LIMIT entries, pointing to the full listing."""
+    from sapnav_bt.sim.episodes import WHERE_LIMIT
+
+    house = generate_house(0)  # dense: bottles, shampoos, water bottles, ...
+    text = "Find the red bottle in my bedroom"
+    with pytest.raises(ValueError) as info:
+        episode_for_goal(house, text, P.parse(text), parser=P.parse)
+    msg = str(info.value)
+    listed = msg.split(" — ", 1)[1].split(" (`sapnav sim show")[0]
+    entries = listed.split("; ")
+    assert entries[-1].startswith("… and ") and len(entries) == WHERE_LIMIT + 1
+    assert " bottle in the " in entries[0]  # the named category before the kinds it covers
+    assert "--list" in msg
+
+
 # -- files ----------------------------------------------------------------------------------
 
 
