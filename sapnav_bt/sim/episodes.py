@@ -617,6 +617,23 @@ def _distinguishing(
     return found
 
 
+def _phrased_relations(
+    truth: GroundTruth, target: HouseObject, anchor: HouseObject, rng: np.random.Generator
+) -> list[tuple[str, str, Anchor]]:
+    """Every natural relation of ``target`` to ``anchor`` with each phrasing of the anchor,
+    each worded by one seeded draw among its phrases (instance and region descriptions)."""
+    kinds = natural_relations(truth, target, anchor)
+    if not kinds:
+        return []
+    phrasings = _anchor_phrasings(truth, anchor, target)
+    out: list[tuple[str, str, Anchor]] = []
+    for kind in kinds:
+        phrases = RELATION_PHRASES[kind]
+        for a in phrasings:
+            out.append((kind, phrases[int(rng.integers(len(phrases)))], a))
+    return out
+
+
 def _anchor_phrasings(truth: GroundTruth, a: HouseObject, target: HouseObject) -> list[Anchor]:
     """Ways to name ``a`` so that the phrase picks out one object of its room (the target
     aside): its category, with the fewest attributes that need be added."""
@@ -696,15 +713,8 @@ def _pair_relations(
     ]
     out: list[tuple[str, str, tuple[Anchor, ...]]] = []
     for a in room:
-        kinds = natural_relations(truth, t, a)
-        if not kinds:
-            continue
-        phrasings = _anchor_phrasings(truth, a, t)
-        for kind in kinds:
-            phrases = RELATION_PHRASES[kind]
-            for anchor in phrasings:
-                phrase = phrases[int(rng.integers(len(phrases)))]
-                out.append((kind, phrase, (anchor,)))
+        for kind, phrase, anchor in _phrased_relations(truth, t, a, rng):
+            out.append((kind, phrase, (anchor,)))
     if not t.wall_mounted:
         near = [o for o in room if _floor(o) and math.hypot(o.x - t.x, o.y - t.y) <= 3.0]
         for a, b in combinations(near, 2):
@@ -1033,17 +1043,10 @@ def _region_specs(
                 or voc.covers(a.category, o.category)
             ):
                 continue
-            kinds = natural_relations(truth, o, a)
-            if not kinds:
-                continue
-            phrasings = _anchor_phrasings(truth, a, o)
-            for kind in kinds:
-                phrases = RELATION_PHRASES[kind]
-                for anchor in phrasings:
-                    phrase = phrases[int(rng.integers(len(phrases)))]
-                    spec = RegionSpec(o.category, (), (_relation(kind, phrase, (anchor,)),))
-                    if truth.region_rooms(room_type, spec) == [room_id]:
-                        specs.append(spec)
+            for kind, phrase, anchor in _phrased_relations(truth, o, a, rng):
+                spec = RegionSpec(o.category, (), (_relation(kind, phrase, (anchor,)),))
+                if truth.region_rooms(room_type, spec) == [room_id]:
+                    specs.append(spec)
     return specs
 
 

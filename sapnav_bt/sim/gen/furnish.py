@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .catalogue import FurnitureTable, ItemSpec
+from .catalogue import CategorySpec, FurnitureTable, ItemSpec
 from .config import GeneratorConfig
 from .geometry import FRect, inside, overlap
 from .occupancy import FREE_TOP, Obj, RoomCtx, wall_sides, yaw_of
@@ -289,13 +289,9 @@ class Furnisher:
             phx, phy = par.half
             scale = 0.7 if par.round_fp else 1.0
             ihx, ihy = phx * scale - 0.02, phy * scale - 0.02
+            if not _shrink_to_fit(o, ihx, ihy, spec):
+                continue
             hx, hy = o.half
-            if hx > ihx or hy > ihy:  # shrink to fit, within reason
-                f = min(ihx / hx, ihy / hy)
-                if f < 0.6 or min(o.width, o.depth) * f < 0.6 * min(spec.w[0], spec.d[0]):
-                    continue
-                o.width, o.depth = round(o.width * f - 1e-3, 3), round(o.depth * f - 1e-3, 3)
-                hx, hy = o.half
             o.x = round(par.x + float(self.rng.uniform(-(ihx - hx), ihx - hx)), 3)
             o.y = round(par.y + float(self.rng.uniform(-(ihy - hy), ihy - hy)), 3)
             h = o.top
@@ -334,13 +330,9 @@ class Furnisher:
             ihx, ihy = phx * scale - 0.02, phy * scale - 0.02
             if ihx <= 0.0 or ihy <= 0.0:
                 continue
+            if not _shrink_to_fit(o, ihx, ihy, spec):
+                continue
             hx, hy = o.half
-            if hx > ihx or hy > ihy:  # shrink to fit, within reason
-                f = min(ihx / hx, ihy / hy)
-                if f < 0.6 or min(o.width, o.depth) * f < 0.6 * min(spec.w[0], spec.d[0]):
-                    continue
-                o.width, o.depth = round(o.width * f - 1e-3, 3), round(o.depth * f - 1e-3, 3)
-                hx, hy = o.half
             h = o.top
             if par.top + h > self.cfg.wall_height - 0.05:
                 continue
@@ -487,3 +479,16 @@ class Furnisher:
                 if item.required and n > 0 and placed == 0:
                     failed += 1
         return failed
+
+
+def _shrink_to_fit(o: Obj, ihx: float, ihy: float, spec: CategorySpec) -> bool:
+    """Shrink ``o`` (in place) to fit half extents ``ihx`` × ``ihy`` on a parent's top, within
+    reason: False when that would take it below 60 % of its size or of its category's
+    smallest (then it is not placed there)."""
+    hx, hy = o.half
+    if hx > ihx or hy > ihy:
+        f = min(ihx / hx, ihy / hy)
+        if f < 0.6 or min(o.width, o.depth) * f < 0.6 * min(spec.w[0], spec.d[0]):
+            return False
+        o.width, o.depth = round(o.width * f - 1e-3, 3), round(o.depth * f - 1e-3, 3)
+    return True
