@@ -250,6 +250,12 @@ print("ok")
 # Ctrl-C was a turn) until RoslibpyLink.close() waited for the closing handshake: the process
 # exited with its final zero twists still queued in roslibpy's network thread
 # (tests/robot/test_link_close.py isolates that).
+# Marked slow and run by .ci/run in a pytest process of its own: on 2026-12-20 it failed in
+# three full-suite runs (once "the robot never moved" in 150 s, twice the interrupted run not
+# exiting within 60 s) and passed every time alone (7 s) or with tests/perception, qssr,
+# reliability and robot before it (443 passed). The in-process loopback server and fake VLM
+# share the pytest process with whatever earlier tests left running; not traced yet.
+@pytest.mark.slow
 def test_ctrl_c_during_a_robot_run_leaves_the_robot_stopped(tmp_path: Path, vlm: list[str]) -> None:
     """A real Ctrl-C (SIGINT) to a running ``sapnav robot`` process: it exits with 130 and
     the last velocity command the robot received is zero."""
