@@ -184,8 +184,6 @@ class GroundTruth:
     def own_attribute(obj: HouseObject, attr: AttributeSpec) -> bool:
         """A non-relation attribute: compared with the object's own (kinds the world does not
         model — pattern, state, … — never hold)."""
-        if attr.kind not in obj.attributes:
-            return False
         return obj.has_attribute(attr.kind, attr.value)  # each of several colours counts
 
     # -- relations ----------------------------------------------------------------------
@@ -859,6 +857,19 @@ def _start_pose(
     return None
 
 
+def _episode_house_ref(house: House, ref: HouseRef | None, furnishing: str) -> HouseRef:
+    """How an episode file names ``house``: ``ref``, else its seed (``HouseRef(path="?")``
+    for a house with neither); a seed reference always records its furnishing, so the file
+    means that house whatever configuration later runs it."""
+    if ref is None:
+        if house.seed is None:
+            return HouseRef(path="?")
+        ref = HouseRef(seed=house.seed)
+    if ref.seed is not None and ref.furnishing is None:
+        ref = ref.model_copy(update={"furnishing": furnishing})
+    return ref
+
+
 def generate_episodes(
     house: House,
     per_level: int,
@@ -878,12 +889,9 @@ def generate_episodes(
     (:class:`GroundTruth`) either way.
     """
     cfg = config or SapNavConfig()
-    if house_ref is None:
-        if house.seed is None:
-            raise ValueError("house has no seed: pass house_ref=HouseRef(path=...)")
-        house_ref = HouseRef(seed=house.seed, furnishing=cfg.sim.furnishing)
-    elif house_ref.seed is not None and house_ref.furnishing is None:
-        house_ref = house_ref.model_copy(update={"furnishing": cfg.sim.furnishing})
+    if house_ref is None and house.seed is None:
+        raise ValueError("house has no seed: pass house_ref=HouseRef(path=...)")
+    house_ref = _episode_house_ref(house, house_ref, cfg.sim.furnishing)
     rng = np.random.default_rng(seed)
     scene = _scene(house, cfg)
     makers: dict[
@@ -1323,15 +1331,7 @@ def episode_for_goal(
     info: dict[str, Any] = {}
     if region is not None:
         info = {"region_has": region.as_info()}
-    furnishing = (config or SapNavConfig()).sim.furnishing
-    if house_ref is None:
-        house_ref = (
-            HouseRef(seed=house.seed, furnishing=furnishing)
-            if house.seed is not None
-            else HouseRef(path="?")
-        )
-    elif house_ref.seed is not None and house_ref.furnishing is None:
-        house_ref = house_ref.model_copy(update={"furnishing": furnishing})
+    house_ref = _episode_house_ref(house, house_ref, (config or SapNavConfig()).sim.furnishing)
     return Episode(
         episode_id=f"{house.name}-custom-{seed}",
         house=house_ref,

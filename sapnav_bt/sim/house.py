@@ -372,16 +372,19 @@ class HouseObject(_Model):
 
     def has_attribute(self, kind: str, value: str) -> bool:
         """Whether the object has ``value`` for attribute ``kind``: each of several colours or
-        materials counts (a white-and-blue vase is white and blue)."""
+        materials counts (a white-and-blue vase is white and blue); a kind the world does not
+        model (pattern, state, ...) never holds."""
         return value in self.attribute_values(kind)
 
     def attribute_values(self, kind: str) -> list[str]:
-        """Every value of attribute ``kind`` (``colours`` / ``materials`` when given)."""
+        """Every value of attribute ``kind`` (``colours`` / ``materials`` when given); none
+        for a kind the world does not model."""
         if kind == "colour" and self.colours is not None:
             return list(self.colours)
         if kind == "material" and self.materials is not None:
             return list(self.materials)
-        return [self.attributes[kind]]
+        held = self.attributes.get(kind)
+        return [] if held is None else [held]
 
     def corners(self) -> list[tuple[float, float]]:
         """Footprint rectangle corners (counter-clockwise), world frame."""

@@ -595,10 +595,6 @@ def flat_relation(attribute: AttributeSpec) -> Relation | None:
 
 
 def _has_attribute(obj: object, kind: str, value: str) -> bool:
-    """Whether a world object holds an attribute value; each of several colours or materials
-    of a house object counts (``HouseObject.has_attribute``)."""
-    held = getattr(obj, "attributes", {})
-    if kind not in held:
-        return False
-    has = getattr(obj, "has_attribute", None)
-    return bool(has(kind, value)) if callable(has) else bool(held.get(kind) == value)
+    """Whether a world object holds an attribute value (``HouseObject.has_attribute``: each of
+    several colours counts); doors and other non-objects hold none."""
+    return isinstance(obj, HouseObject) and obj.has_attribute(kind, value)
