@@ -458,6 +458,8 @@ def _convex_hull(pts: list[tuple[float, float]]) -> list[tuple[float, float]]:
 
 
 MAX_HOUSE_SPAN_M = 200.0
+#: How far (m) a wall end or a door centre may lie outside the rooms' bounding box.
+WALL_MARGIN_M = 1.0
 """The largest house extent accepted (m): far beyond any home, far below a raster that cannot
 be allocated."""
 DOOR_WALL_TOLERANCE_M = 0.35
@@ -557,6 +559,20 @@ class House(_Model):
                 f"the house spans {span:.0f} m; at most {MAX_HOUSE_SPAN_M:.0f} m (its 0.05 m "
                 f"raster would have {cells:.3g} cells, about {cells * 48 / 2**30:.3g} GiB)"
             )
+        m = WALL_MARGIN_M
+        for i, w in enumerate(self.walls):
+            for px, py in ((w.x0, w.y0), (w.x1, w.y1)):
+                if not (x0 - m <= px <= x1 + m and y0 - m <= py <= y1 + m):
+                    raise ValueError(
+                        f"walls.{i} ({w.id}): end ({px:.6g}, {py:.6g}) lies more than {m:g} m "
+                        f"outside the rooms' extent ({x0:g}, {y0:g})–({x1:g}, {y1:g})"
+                    )
+        for i, d in enumerate(self.doors):
+            if not (x0 - m <= d.x <= x1 + m and y0 - m <= d.y <= y1 + m):
+                raise ValueError(
+                    f"doors.{i} ({d.id}): centre ({d.x:.6g}, {d.y:.6g}) lies more than {m:g} m "
+                    f"outside the rooms' extent ({x0:g}, {y0:g})–({x1:g}, {y1:g})"
+                )
         rects = [(r.id, rc) for r in self.rooms for rc in r.rects]
         for i, (ra, a) in enumerate(rects):
             for rb, b in rects[i + 1 :]:

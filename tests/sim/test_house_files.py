@@ -276,6 +276,9 @@ def _huge(d: Any) -> None:
         (lambda d: d["objects"][0].update(x=True), "got the boolean true"),
         (lambda d: d.update(doors=[]), "have no door path"),
         (_huge, "the house spans"),
+        # found by the CI fuzz run: a wall end at 1e308 overflowed the rasteriser
+        (lambda d: d["walls"][0].update(x0=1e308), "lies more than 1 m outside"),
+        (lambda d: d["doors"][0].update(y=-1e300), "lies more than 1 m outside"),
     ],
 )
 def test_semantically_wrong_houses_are_refused(edit: Any, needle: str) -> None:
