@@ -1,4 +1,4 @@
-"""Benchmark ``ValueMap.update`` and ``ObjectMap.add`` at 640×480, pinned to one core.
+"""Benchmark ``ValueMap.update``, ``ObjectMap.add`` and ``ObjectMap.project`` at 640×480.
 
 Usage: ``python benchmarks/bench_value_object_maps.py [--frames N] [--repeats R]``.
 
@@ -6,7 +6,9 @@ Frames are rendered by the embedded simulator (a generated house, seed 0) from r
 poses; rendering is not timed.  ``ValueMap.update`` is timed on every frame in sequence (one
 growing map, as in an episode).  ``ObjectMap.add`` is timed on frames showing at least k
 objects, with k = 1, 2, 3 detections built from the rendered instance masks (the largest
-visible objects) — box + mask, as a segmenting detector would give.  The targets: value-map
+visible objects) — box + mask, as a segmenting detector would give.  ``ObjectMap.project``
+(AVV's candidate crop) is timed on each frame's largest object projected back into it.  Pinned
+to one core.  The targets: value-map
 update ≤ 3 ms median (VLFM: 23–27 ms).
 """
 
@@ -95,6 +97,7 @@ def main() -> None:
             vt.append(time.perf_counter() - t0)
 
     rows = [("ValueMap.update", *stats(vt))]
+    inputs_1: list[tuple[Pose, np.ndarray, list[Detection]]] = []
     for n_det in (1, 2, 3):
         om = ObjectMap(MapStack(cfg.resolution), k, cam.height_m, cam.max_depth, cfg.objects)
         inputs = [
@@ -110,10 +113,29 @@ def main() -> None:
                 t0 = time.perf_counter()
                 om.add(dets, d, p, rep * len(inputs) + step)
                 ot.append(time.perf_counter() - t0)
+        if n_det == 1:
+            inputs_1 = inputs
         if ot:
             rows.append((f"ObjectMap.add, {n_det} detection(s)", *stats(ot)))
         print_note = f"{len(om)} candidates after {len(ot)} adds"
         rows[-1] = (f"{rows[-1][0]} ({print_note})", *rows[-1][1:])
+
+    # ObjectMap.project (AVV's candidate crop when the detector missed): each frame's largest
+    # object as a fresh candidate, projected back into that frame (the visible case: hull
+    # fill and depth test run; an occluded or out-of-frame candidate returns earlier)
+    pt: list[float] = []
+    for p, d, dets in (x for x in inputs_1 if x[2]):
+        om = ObjectMap(MapStack(cfg.resolution), k, cam.height_m, cam.max_depth, cfg.objects)
+        ids = om.add(dets[:1], d, p, 0)
+        if not ids:
+            continue
+        cand = om.get(ids[0])
+        for _ in range(args.repeats):
+            t0 = time.perf_counter()
+            om.project(cand, d, p)
+            pt.append(time.perf_counter() - t0)
+    if pt:
+        rows.append(("ObjectMap.project, a visible candidate", *stats(pt)))
 
     print(
         f"640x480, pinned: {pinned}, frames: {len(frames)}, passes: {args.repeats}, "

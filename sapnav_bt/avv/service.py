@@ -83,7 +83,10 @@ class CandidateLog:
     ``redetects``: re-detections asked at ``v*`` (the reposition ended facing the candidate
     and this step's detections missed it); ``redetect_hits``: those that found it (the view
     was scored); ``redetect_misses``: those that did not, or could not be answered — each
-    one a reposition attempt lost to a missed detection.
+    one a missed detection. ``projections``: views scored or used from the candidate's
+    projected region because no detection covered it (``AVV.projected_view``);
+    ``lost_at_viewpoint``: evaluations right after a reposition with no view at all (neither
+    detected, re-detected nor projected) — each one a reposition attempt lost.
     """
 
     scores: list[int] = field(default_factory=list)
@@ -93,6 +96,8 @@ class CandidateLog:
     redetects: int = 0
     redetect_hits: int = 0
     redetect_misses: int = 0
+    projections: int = 0
+    lost_at_viewpoint: int = 0
 
 
 class AVV:
@@ -158,18 +163,22 @@ class AVV:
     ) -> SufficiencyResult:
         """Score the current view of a candidate: ``s`` = visibility + perspective (2..10).
 
-        Nothing is scored while a reposition is under way. A candidate not detected in this
-        frame is not sent to the model; the first time (nothing scored yet for it) it is
-        recorded as ``s = 2`` with its best stored view, so the best-``s`` fallback has a
-        view to use. An unanswerable model call counts as insufficient (``s = 2``).
+        Nothing is scored while a reposition is under way. An unanswerable model call counts
+        as insufficient (``s = 2``).
 
-        Right after a reposition that ended facing the candidate (the first evaluation
-        since), a candidate missing from this step's detections is looked for once more
-        (``avv.redetect_at_viewpoint``, on by default): the detector is asked for its
-        category on this observation, and a detection that fuses into this candidate
-        (:meth:`~sapnav_bt.mapping.world.WorldModel.match_detection`) is scored as usual.
-        Otherwise — also when the re-detection cannot be answered — the view is not scored
-        and the attempt is lost, as without the re-detection (``CandidateLog.redetect_*``).
+        The view scored is the candidate's detection in this step. Right after a reposition
+        that ended facing the candidate (the first evaluation since), a candidate missing
+        from this step's detections is looked for once more (``avv.redetect_at_viewpoint``,
+        on by default): the detector is asked for its category on this observation, and a
+        detection that fuses into this candidate
+        (:meth:`~sapnav_bt.mapping.world.WorldModel.match_detection`) is scored as usual
+        (``CandidateLog.redetect_*``). Still missing, the candidate's projected region is
+        scored (``avv.project_missed_candidate``, on by default; :meth:`projected_view`): the
+        agent knows where the object is, so the VLM is shown that crop, as the paper's
+        sufficiency prompt is. With no view at all the frame is not sent to the model (after
+        a reposition the attempt is lost: ``CandidateLog.lost_at_viewpoint``); the first time
+        (nothing scored yet for the candidate) it is recorded as ``s = 2`` with its best
+        stored view, so the best-``s`` fallback has a view to use.
         """
         state = self.state(candidate_id)
         if state.moving:
@@ -184,20 +193,22 @@ class AVV:
             view_ok = last.view if ok and isinstance(last.view, VerificationView) else None
             return SufficiencyResult(ok, last.score, view_ok, f"s = {last.score} (this frame)")
         view = self.current_view(candidate_id, obs)
-        found = ""
+        found, note, error = "", "candidate not in view", False
         if view is None and aimed and self.config.avv.redetect_at_viewpoint:
             view, note, error = self.redetect(candidate_id, cand, obs, perception)
-            if view is None:
-                if state.last_score is None:
-                    state.record(2, obs, self.fallback_view(cand))
-                    self.log(candidate_id).scores.append(2)
-                return SufficiencyResult(False, None, None, note, model_error=error)
-            found = "; re-detected at v*"
+            if view is not None:
+                found = "; re-detected at v*"
+        if view is None and self.config.avv.project_missed_candidate:
+            view = self.projected_view(candidate_id, cand, obs)
+            if view is not None:
+                found = "; its projected region, not detected"
         if view is None:
+            if aimed:
+                self.log(candidate_id).lost_at_viewpoint += 1
             if state.last_score is None:
                 state.record(2, obs, self.fallback_view(cand))
                 self.log(candidate_id).scores.append(2)
-            return SufficiencyResult(False, None, None, "candidate not in view")
+            return SufficiencyResult(False, None, None, note, model_error=error)
         try:
             s = int(perception.score_sufficiency(obs, view.detection).score)
         except PerceptionError as exc:  # policy: insufficient, whatever τ is
@@ -323,6 +334,32 @@ class AVV:
         if det is None or self.world.step != obs.step:
             return None
         return VerificationView(obs, det)
+
+    def projected_view(
+        self, candidate_id: int, cand: ObjectCandidate, obs: Observation
+    ) -> VerificationView | None:
+        """The candidate's projected region in ``obs`` when no detection covers it.
+
+        The object map projects the candidate's points through the camera and keeps the
+        unoccluded part (:meth:`~sapnav_bt.mapping.object_map.ObjectMap.project`): the
+        region the VLM is shown as the candidate crop. ``None`` when the candidate is out of
+        frame, occluded, or nothing lies at its depth. Counted in the log's ``projections``.
+        """
+        det = self.world.objects.project(cand, obs.depth, obs.pose)
+        if det is None:
+            return None
+        self.log(candidate_id).projections += 1
+        return VerificationView(obs, det)
+
+    def view_now(
+        self, candidate_id: int, cand: ObjectCandidate, obs: Observation
+    ) -> VerificationView | None:
+        """This step's view of the candidate: its detection, else (``avv.project_missed_candidate``)
+        its projected region; ``None`` when neither."""
+        view = self.current_view(candidate_id, obs)
+        if view is None and self.config.avv.project_missed_candidate:
+            view = self.projected_view(candidate_id, cand, obs)
+        return view
 
     def fallback_view(self, cand: ObjectCandidate) -> VerificationView | None:
         """The candidate's best stored view (when it is not visible now)."""

@@ -178,7 +178,8 @@ class UseBestView(SapNavBehaviour):
 
 
 class UseCurrentView(SapNavBehaviour):
-    """Verify with the current view of the candidate, else its best stored view (VS+TV)."""
+    """Verify with the current view of the candidate (its detection, else its projected
+    region: ``AVV.view_now``), else its best stored view (VS+TV)."""
 
     PORTS = ("world", "avv")
     READS = ("observation", "candidate")
@@ -190,7 +191,7 @@ class UseCurrentView(SapNavBehaviour):
         if found is None:
             return Status.FAILURE
         cid, cand = found
-        view = self.avv.current_view(cid, self.observation) or self.avv.fallback_view(cand)
+        view = self.avv.view_now(cid, cand, self.observation) or self.avv.fallback_view(cand)
         if view is None:
             return Status.FAILURE
         self.bb.set("verify_with", view)

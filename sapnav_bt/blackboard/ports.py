@@ -241,6 +241,12 @@ class AVVPort(Protocol):
         """The candidate as detected in this observation."""
         ...
 
+    def view_now(
+        self, candidate_id: int, cand: ObjectCandidate, obs: Observation
+    ) -> VerificationView | None:
+        """This observation's view of the candidate: detected, else its projected region."""
+        ...
+
     def fallback_view(self, cand: ObjectCandidate) -> VerificationView | None:
         """The candidate's best stored view."""
         ...

@@ -333,6 +333,12 @@ class AVVConfig(_Section):
         "miss it, ask the detector once more for its category on that view and score the view "
         "if a detection fuses into the candidate; otherwise the attempt is lost (counted)",
     )
+    project_missed_candidate: bool = Field(
+        True,
+        description="when no detection covers the candidate in the current view, score and "
+        "verify its projected region (its map points through the camera, unoccluded part) "
+        "instead of losing the view: the candidate crop the paper's VLM is shown",
+    )
 
 
 class BaselinesConfig(_Section):

@@ -153,8 +153,9 @@ class EpisodeDiagnostics:
                 "false_rejects": sum(1 for v, t in verdicts if not v and t),
                 "redetects": sum(lg.redetects for lg in logs.values()),
                 "redetect_hits": sum(lg.redetect_hits for lg in logs.values()),
+                "projected_views": sum(lg.projections for lg in logs.values()),
                 "reposition_attempts_lost_to_missed_detection": sum(
-                    lg.redetect_misses for lg in logs.values()
+                    lg.lost_at_viewpoint for lg in logs.values()
                 ),
             }
         if agent.qssr is not None and raster is not None:

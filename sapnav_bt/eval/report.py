@@ -110,6 +110,7 @@ def _avv(records: Sequence[Mapping[str, Any]]) -> dict[str, Any] | None:
         "repositions_per_candidate": _mean(_numbers(having, "avv", "repositions_per_candidate")),
         "redetects": total("redetects"),
         "redetect_hits": total("redetect_hits"),
+        "projected_views": total("projected_views"),
         "reposition_attempts_lost_to_missed_detection": total(
             "reposition_attempts_lost_to_missed_detection"
         ),
@@ -325,6 +326,7 @@ def render_markdown(summary: Mapping[str, Any]) -> str:
                 "verification accuracy",
                 "false-accept rate",
                 "repositions / candidate",
+                "views from the projected region",
                 "attempts lost to missed detection",
             ],
             [
@@ -335,6 +337,7 @@ def render_markdown(summary: Mapping[str, Any]) -> str:
                     _num(a["verification_accuracy"]),
                     _num(a["false_accept_rate"]),
                     _num(a["repositions_per_candidate"]),
+                    _count(a.get("projected_views")),
                     _count(a.get("reposition_attempts_lost_to_missed_detection")),
                 ]
                 for v, a in arows

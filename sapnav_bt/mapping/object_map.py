@@ -253,6 +253,80 @@ class ObjectMap:
         return best.id if best is not None else None
 
     # -- per detection -------------------------------------------------------------------
+    def project(
+        self,
+        cand: ObjectCandidate,
+        depth: npt.NDArray[np.floating],
+        pose: Pose,
+        *,
+        min_pixels: int = 30,
+        min_unoccluded: float = 0.5,
+        margin: float = 0.15,
+    ) -> Detection | None:
+        """The candidate's region in a frame whose detections missed it (``None`` if unseen).
+
+        Its world points are projected through the pinhole camera at ``pose``; a point is
+        unoccluded when the depth reading at its pixel lies within the candidate's own depth
+        range (± ``margin``): nothing nearer hides it, and a surface is there (the
+        candidate's back points, hidden by its front, still count). When at least
+        ``min_unoccluded`` of the in-frame points are unoccluded, the region is their pixels'
+        convex hull, kept where the depth lies within the candidate's depth range; it needs
+        ``min_pixels`` pixels. The detection carries
+        the candidate's label and mean score, its box and that mask: the crop a VLM is shown
+        when the agent knows where the object is but the detector did not fire (the paper's
+        "candidate crop").
+        Cost: the candidate's points plus the box's pixels, never the whole image.
+        """
+        k = self.intrinsics
+        h, w = k.height, k.width
+        if depth.shape != (h, w):
+            raise ObservationError(
+                f"expected shape {(h, w)} from the camera intrinsics, got {depth.shape}",
+                field="depth",
+            )
+        p = cand.points
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        dx, dy = p[:, 0] - pose.x, p[:, 1] - pose.y
+        fwd = c * dx + s * dy
+        front = fwd > 0.1
+        if not front.any():
+            return None
+        fwd = fwd[front]
+        left = (-s * dx + c * dy)[front]
+        up = p[front, 2] - self.camera_height
+        us = np.rint(k.cx - k.fx * left / fwd).astype(np.int64)
+        vs = np.rint(k.cy - k.fy * up / fwd).astype(np.int64)
+        inside = (us >= 0) & (us < w) & (vs >= 0) & (vs < h)
+        if np.count_nonzero(inside) < self.config.min_points:
+            return None
+        us, vs, fwd = us[inside], vs[inside], fwd[inside]
+        seen_d = depth[vs, us].astype(np.float64)
+        near, far = float(fwd.min()), float(fwd.max())
+        unoccluded = (seen_d >= near - margin) & (seen_d <= far + margin)
+        if np.count_nonzero(unoccluded) < max(self.config.min_points, min_unoccluded * fwd.size):
+            return None
+        us, vs = us[unoccluded], vs[unoccluded]
+        x0, x1 = int(us.min()), int(us.max()) + 1
+        y0, y1 = int(vs.min()), int(vs.max()) + 1
+        crop = np.zeros((y1 - y0, x1 - x0), np.uint8)
+        hull = cv2.convexHull(np.stack([us - x0, vs - y0], axis=1).astype(np.int32))
+        cv2.fillConvexPoly(crop, hull, 1)
+        d = depth[y0:y1, x0:x1]
+        region = crop.astype(bool) & (d >= near - margin) & (d <= far + margin)
+        if int(np.count_nonzero(region)) < min_pixels:
+            return None
+        mask = np.zeros((h, w), bool)
+        mask[y0:y1, x0:x1] = region
+        rows, cols = np.nonzero(region)
+        box = (
+            x0 + int(cols.min()),
+            y0 + int(rows.min()),
+            x0 + int(cols.max()) + 1,
+            y0 + int(rows.max()) + 1,
+        )
+        score = float(min(1.0, max(0.0, cand.mean_score)))
+        return Detection(label=cand.label, score=score, box=box, mask=mask)
+
     def _pixels(self, det: Detection) -> tuple[I64, I64, int]:
         """Pixel rows/cols of the eroded mask (or box) and the mask's pixel count."""
         h, w = self.intrinsics.height, self.intrinsics.width

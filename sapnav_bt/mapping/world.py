@@ -58,6 +58,12 @@ class _Objects:
         """The candidate, or ``None`` when unknown or removed."""
         return self.inner.get(candidate_id) if candidate_id in self.inner else None
 
+    def project(
+        self, cand: ObjectCandidate, depth: npt.NDArray[np.floating], pose: Pose
+    ) -> Detection | None:
+        """The candidate's projected region in a frame (:meth:`ObjectMap.project`)."""
+        return self.inner.project(cand, depth, pose)
+
 
 class WorldModel:
     """All agent-side maps of one episode, on one growing grid."""

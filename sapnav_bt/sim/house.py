@@ -560,11 +560,11 @@ class House(_Model):
                 f"raster would have {cells:.3g} cells, about {cells * 48 / 2**30:.3g} GiB)"
             )
         m = WALL_MARGIN_M
-        for i, w in enumerate(self.walls):
-            for px, py in ((w.x0, w.y0), (w.x1, w.y1)):
+        for i, wall in enumerate(self.walls):
+            for px, py in ((wall.x0, wall.y0), (wall.x1, wall.y1)):
                 if not (x0 - m <= px <= x1 + m and y0 - m <= py <= y1 + m):
                     raise ValueError(
-                        f"walls.{i} ({w.id}): end ({px:.6g}, {py:.6g}) lies more than {m:g} m "
+                        f"walls.{i} ({wall.id}): end ({px:.6g}, {py:.6g}) lies more than {m:g} m "
                         f"outside the rooms' extent ({x0:g}, {y0:g})–({x1:g}, {y1:g})"
                     )
         for i, d in enumerate(self.doors):

@@ -1099,6 +1099,12 @@ class FakeAVV:
         det = self.detections.get(candidate_id)
         return make_view(obs, det, label="object")
 
+    def view_now(
+        self, candidate_id: int, cand: ObjectCandidate, obs: Observation
+    ) -> VerificationView | None:
+        """As :meth:`current_view` (the fake has no maps to project a candidate on)."""
+        return self.current_view(candidate_id, obs)
+
     def fallback_view(self, cand: ObjectCandidate) -> VerificationView | None:
         """The candidate's best stored view (``None`` without one)."""
         best = cand.best_view

@@ -41,8 +41,11 @@ from sapnav_bt.testing import (
     wall_observation,
 )
 
-CFG = SapNavConfig()
-OFF = SapNavConfig(avv=AVVConfig(redetect_at_viewpoint=False))
+# these tests are about the re-detection alone: the projected region (the next fallback,
+# ``avv.project_missed_candidate``) is off, except in the tests at the end that are about it
+CFG = SapNavConfig(avv=AVVConfig(project_missed_candidate=False))
+OFF = SapNavConfig(avv=AVVConfig(redetect_at_viewpoint=False, project_missed_candidate=False))
+PROJECT = SapNavConfig()
 K = Intrinsics()
 GOAL = Goal(granularity=Granularity.SCENE, category="lamp")
 LAMP = box_detection("lamp", (280, 200, 360, 280))  # the candidate, on the wall 2 m ahead
@@ -123,6 +126,7 @@ def _counts(log: CandidateLog) -> tuple[int, int, int]:
 
 def test_redetect_at_viewpoint_is_on_by_default_and_can_be_turned_off() -> None:
     assert AVVConfig().redetect_at_viewpoint is True
+    assert AVVConfig().project_missed_candidate is True
     assert CFG.avv.redetect_at_viewpoint is True
     assert OFF.avv.redetect_at_viewpoint is False
     assert "redetect_at_viewpoint" in AVVConfig.model_json_schema()["properties"]
@@ -221,7 +225,7 @@ def test_only_the_first_evaluation_after_the_reposition_re_detects() -> None:
 
 
 def test_a_given_up_reposition_does_not_re_detect() -> None:
-    config = SapNavConfig(avv=AVVConfig(reposition_max_steps=1))
+    config = SapNavConfig(avv=AVVConfig(reposition_max_steps=1, project_missed_candidate=False))
     world, avv, obs1 = _scene(config, viewpoints=[AHEAD])
     p = FakePerception(detections=[[LAMP]])
     with _h(world, avv, p, obs1) as h:
@@ -324,7 +328,13 @@ def test_episode_and_bench_avv_diagnostics_count_attempts_lost_to_missed_detecti
     a = diag["avv"]
     assert (a["redetects"], a["redetect_hits"]) == (3, 2)
     assert a["reposition_attempts_lost_to_missed_detection"] == 1
-    old = {k: v for k, v in a.items() if not k.startswith(("redetect", "reposition_attempts"))}
+    assert a["projected_views"] == 0  # the projected region is off in CFG
+    a = {**a, "projected_views": 1}
+    old = {
+        k: v
+        for k, v in a.items()
+        if not k.startswith(("redetect", "reposition_attempts", "projected"))
+    }
     recs = [
         {"variant": "v", "granularity": "scene", "success": False, "diagnostics": {"avv": a}},
         {"variant": "v", "granularity": "scene", "success": False, "diagnostics": {"avv": a}},
@@ -334,8 +344,48 @@ def test_episode_and_bench_avv_diagnostics_count_attempts_lost_to_missed_detecti
     v, w = s["by_variant"]["v"]["all"]["avv"], s["by_variant"]["w"]["all"]["avv"]
     assert v["reposition_attempts_lost_to_missed_detection"] == 2
     assert (v["redetects"], v["redetect_hits"]) == (6, 4)
+    assert v["projected_views"] == 2
     assert w["reposition_attempts_lost_to_missed_detection"] is None  # older records
+    assert w["projected_views"] is None
     table = render_markdown(s).split("## AVV diagnostics")[1].splitlines()
-    assert table[2].endswith("| attempts lost to missed detection |")
+    assert table[2].endswith(
+        "| views from the projected region | attempts lost to missed detection |"
+    )
     rows = {line.split(" | ")[0]: line for line in table if line.startswith("| ")}
-    assert rows["| v"].endswith("| 2 |") and rows["| w"].endswith("| – |")
+    assert rows["| v"].endswith("| 2 | 2 |") and rows["| w"].endswith("| – | – |")
+
+
+# -- (e) missed by both, the projected region is scored (avv.project_missed_candidate) -------
+
+
+def test_e_missed_by_both_the_projected_region_is_scored_and_no_attempt_is_lost() -> None:
+    world, avv, obs1 = _scene(PROJECT)
+    p = FakePerception(detections=[[]], sufficiency=[8])
+    with _h(world, avv, p, obs1, config=PROJECT) as h:
+        assert h.tick() == Status.SUCCESS and h.action is None
+        assert avv.attempts(0) == 1
+        view = h.get("verify_with")
+        assert view.score == 8 and view.observation is obs1
+    det = p.requests[1].args[0]
+    assert p.calls == ["detect", "sufficiency"] and det.label == "lamp"
+    x0, y0, x1, y1 = det.box  # the lamp's pixels, where step 0 detected it
+    lx0, ly0, lx1, ly1 = LAMP.box
+    # (step 0 eroded its mask by 2 px and sampled 500 points: they fall a few pixels inside)
+    iw, ih = min(x1, lx1) - max(x0, lx0), min(y1, ly1) - max(y0, ly0)
+    union = (x1 - x0) * (y1 - y0) + (lx1 - lx0) * (ly1 - ly0) - iw * ih
+    assert iw > 0 and ih > 0 and iw * ih / union > 0.75
+    log = avv.logs[0]
+    assert log.scores == [4, 8] and _counts(log) == (1, 0, 1)
+    assert (log.projections, log.lost_at_viewpoint) == (1, 0)
+
+
+def test_e_an_occluded_candidate_has_no_projected_region_and_the_attempt_is_lost() -> None:
+    world, avv, _ = _scene(PROJECT)
+    obs1 = wall_observation(1.0, step=1)  # something 1 m ahead hides the lamp at 2 m
+    p = FakePerception(detections=[[]])
+    with _h(world, avv, p, obs1, config=PROJECT) as h:
+        assert h.tick() == Status.RUNNING and h.action == Action.MOVE_FORWARD
+        assert avv.attempts(0) == 2
+    assert p.calls == ["detect"]
+    log = avv.logs[0]
+    assert (log.projections, log.lost_at_viewpoint) == (0, 1)

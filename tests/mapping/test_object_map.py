@@ -257,3 +257,50 @@ def test_simulated_render_of_a_box() -> None:
     x0, y0, x1, y1 = cand.bounds_xy
     assert x0 > 2.25 - 2 * RES and x1 < 2.75 + 2 * RES
     assert y0 > 1.75 - 2 * RES and y1 < 2.25 + 2 * RES
+
+
+# -- projecting a candidate into a frame whose detector missed it (AVV's candidate crop) -----
+def _candidate_seen_from(pose: Pose, panel: Panel) -> tuple[ObjectMap, int]:
+    om = _om()
+    depth, (mask,) = render([panel])
+    (cid,) = om.add(
+        [Detection(label="vase", score=0.6, box=box_of(mask), mask=mask)], depth, pose, 0
+    )
+    return om, cid
+
+
+def test_projection_covers_the_object_from_a_new_pose() -> None:
+    first = Pose(x=0.0, y=0.0, yaw=0.0)
+    om, cid = _candidate_seen_from(first, Panel(2.5, (-0.3, 0.3), (0.2, 0.8)))
+    cand = om.get(cid)
+    # a step closer and sideways: the same panel, now at 1.7 m and offset to the left
+    second = Pose(x=0.8, y=-0.4, yaw=0.0)
+    depth, (truth,) = render([Panel(2.5 - second.x, (-0.3 - second.y, 0.3 - second.y), (0.2, 0.8))])
+    det = om.project(cand, depth, second)
+    assert det is not None
+    assert det.label == "vase" and det.score == pytest.approx(0.6)
+    assert det.mask is not None and det.mask.shape == depth.shape
+    inter = np.count_nonzero(det.mask & truth)
+    union = np.count_nonzero(det.mask | truth)
+    assert inter / union > 0.6  # the region is the object, not its surroundings
+    assert np.count_nonzero(det.mask & ~truth) < 0.2 * np.count_nonzero(det.mask)
+    x0, y0, x1, y1 = det.box
+    assert det.mask[y0:y1, x0:x1].any() and not det.mask[:, :x0].any()
+
+
+def test_projection_is_none_when_occluded_out_of_frame_or_absent() -> None:
+    first = Pose(x=0.0, y=0.0, yaw=0.0)
+    panel = Panel(2.5, (-0.3, 0.3), (0.2, 0.8))
+    om, cid = _candidate_seen_from(first, panel)
+    cand = om.get(cid)
+    # a screen in front hides it
+    depth, _ = render([panel, Panel(1.0, (-0.8, 0.8), (0.0, 1.5))])
+    assert om.project(cand, depth, first) is None
+    # turned away: behind the camera
+    depth, _ = render([])
+    assert om.project(cand, depth, Pose(x=0.0, y=0.0, yaw=math.pi)) is None
+    # the object is gone (only the far wall at its pixels): nothing at its depth
+    assert om.project(cand, depth, first) is None
+    # wrong depth shape is an error that names the field
+    with pytest.raises(Exception, match="depth"):
+        om.project(cand, np.zeros((10, 10), np.float32), first)
