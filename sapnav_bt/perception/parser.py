@@ -33,8 +33,8 @@ import logging
 import re
 from dataclasses import dataclass
 from functools import cache, cached_property
-
-import inflect
+from types import ModuleType
+from typing import Any
 
 from ..core.errors import InputError, UnknownCategoryError
 from ..core.types import RELATION_KINDS, Anchor, AttributeSpec, Goal, Granularity, Relation
@@ -43,7 +43,38 @@ from . import lexicon as lx
 
 log = logging.getLogger(__name__)
 
-_INFLECT = inflect.engine()
+
+
+def _import_inflect() -> ModuleType:
+    """Import ``inflect`` without typeguard's run-time instrumentation of its engine.
+
+    inflect decorates the methods of its ``engine`` with typeguard's ``@typechecked``, which
+    re-parses inflect's 4 000-line source once per method at import (3–4 s on this project's
+    machine, the largest part of a ``sapnav run`` start) and checks the argument types of
+    every call afterwards. This module only ever passes ``str``, so those checks can never
+    fire: ``typechecked`` is an identity while inflect is imported (restored right after; an
+    inflect imported elsewhere first is used as it is). ``python -O`` does the same for
+    typeguard everywhere.
+    """
+    import sys
+
+    if "inflect" in sys.modules:
+        return sys.modules["inflect"]
+    import typeguard
+
+    def _identity(target: Any = None, **_: Any) -> Any:
+        return target if target is not None else (lambda t: t)
+
+    original = typeguard.typechecked
+    typeguard.typechecked = _identity
+    try:
+        import inflect
+    finally:
+        typeguard.typechecked = original
+    return inflect
+
+
+_INFLECT = _import_inflect().engine()
 
 _PLURAL_ONLY = frozenset(
     {"clothes", "scissors", "pants", "shorts", "jeans", "trousers", "pliers", "tongs",
@@ -88,7 +119,7 @@ def singular(word: str) -> str:
     """The singular of a noun by ``inflect`` (the word itself when it is not a plural).
 
     Words that cannot be an English plural (no final "s" and no irregular plural ending,
-    "mice", "children", "cacti") skip inflect, which costs about 0.2 ms a word."""
+    "mice", "children", "cacti") skip inflect."""
     if len(word) < 3 or word.endswith(("ss", "us", "is")):
         return word
     if not word.endswith("s") and not word.endswith(_IRREGULAR_PLURAL_ENDINGS):
