@@ -114,6 +114,12 @@ def _expanded_size(root: yaml.Node, source: str, error: ErrorType) -> None:
         depths[key] = depth
 
 
+#: libyaml's safe loader where PyYAML was built with it (the wheels are), else the pure-Python
+#: one: the same safe subset of YAML, parsed about ten times faster (shipped tree files are
+#: read at every start).
+_SafeLoader: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def _event_depth(text: str, source: str, error: ErrorType) -> None:
     """Refuse YAML nested more than :data:`MAX_DEPTH` levels, from the parser's event stream.
 
@@ -123,7 +129,7 @@ def _event_depth(text: str, source: str, error: ErrorType) -> None:
     depth in time linear in the file, without recursion.
     """
     depth = 0
-    scanner = yaml.SafeLoader(text)
+    scanner = _SafeLoader(text)
     try:
         while scanner.check_event():
             event = scanner.get_event()  # type: ignore[no-untyped-call]
@@ -146,7 +152,7 @@ def parse_yaml(text: str, source: str, error: ErrorType = FileFormatError) -> An
     loader: yaml.SafeLoader | None = None
     try:
         _event_depth(text, source, error)  # the composer recurses: bound depth before it runs
-        loader = yaml.SafeLoader(text)  # the reader rejects control characters here
+        loader = _SafeLoader(text)  # the reader rejects control characters here
         node = loader.get_single_node()
         if node is None:
             return None
