@@ -7,7 +7,14 @@ cached episode files and result folders of the old version are not mistaken for 
 
 ``suite_episodes(suite, cache_dir)`` generates the episodes once and caches them to
 ``<cache_dir>/episodes.jsonl`` (with ``<cache_dir>/suite.json`` naming the suite and version);
-reruns read the cache instead of regenerating.
+reruns read the cache instead of regenerating. Generated episodes are also kept in a per-user
+cache (:func:`user_cache_root`: ``$SAPNAV_CACHE_DIR``, else ``$XDG_CACHE_HOME/sapnav``, else
+``~/.cache/sapnav``; ``SAPNAV_CACHE_DIR=none`` turns it off), keyed by the suite definition,
+the config sections generation reads (agent, sim, camera) and a fingerprint of the code that
+makes episodes (the simulator, the core types and vocabulary, the parser that reads every
+instruction back): a second bench into a new folder, or ``sapnav run --suite dev
+--episode-id …``, reads them instead of regenerating (dev takes minutes), and any change to
+that code makes a new key, so a stale cache can never be read.
 
 Version 2 (2026-12-20, issue 14): the dense generated world (``sim.furnishing: dense``, 227
 categories), goals through the category hierarchy and relations, view points from the camera's
@@ -17,9 +24,12 @@ the code of commit ``bcb1921``.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
+import os
 from collections.abc import Sequence
+from functools import cache
 from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -163,36 +173,113 @@ def generate_suite_episodes(suite: Suite, base: SapNavConfig | None = None) -> l
     return episodes
 
 
+CACHE_ENV = "SAPNAV_CACHE_DIR"
+
+#: The code whose change can change a suite's episodes (paths under the package).
+_GENERATION_CODE = (
+    "sim",
+    "core",
+    "perception/parser.py",
+    "perception/lexicon.py",
+    "eval/suites.py",
+)
+
+
+def user_cache_root() -> Path | None:
+    """The per-user cache folder: ``$SAPNAV_CACHE_DIR`` (``none``, ``off`` or empty: no
+    cache), else ``$XDG_CACHE_HOME/sapnav``, else ``~/.cache/sapnav``."""
+    value = os.environ.get(CACHE_ENV)
+    if value is not None:
+        if value.strip().lower() in ("", "none", "off"):
+            return None
+        return Path(value).expanduser()
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "sapnav"
+
+
+@cache
+def generation_fingerprint() -> str:
+    """SHA-256 (16 hex digits) over the source and data files that make episodes."""
+    pkg = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for rel in _GENERATION_CODE:
+        root = pkg / rel
+        files = sorted(root.rglob("*")) if root.is_dir() else [root]
+        for f in files:
+            if f.is_file() and f.suffix in (".py", ".yaml", ".yml", ".json"):
+                digest.update(str(f.relative_to(pkg)).encode())
+                digest.update(f.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def suite_cache_key(suite: Suite, base: SapNavConfig | None = None) -> str:
+    """What decides a suite's episodes, hashed: the suite, the config sections generation
+    reads (agent, sim, camera, after the suite's own camera and budget) and the code."""
+    cfg = suite.config(base)
+    blob = {
+        "suite": suite.model_dump(mode="json"),
+        "agent": cfg.agent.model_dump(mode="json"),
+        "sim": cfg.sim.model_dump(mode="json"),
+        "camera": cfg.camera.model_dump(mode="json"),
+        "code": generation_fingerprint(),
+    }
+    return hashlib.sha256(json.dumps(blob, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _read_cached(folder: Path, want: dict[str, object], suite: Suite) -> list[Episode] | None:
+    """The episodes cached in ``folder`` when its ``suite.json`` is ``want``, else ``None``."""
+    ep_path, meta_path = folder / EPISODES_FILE, folder / SUITE_FILE
+    if not (ep_path.is_file() and meta_path.is_file()):
+        return None
+    try:
+        have = json.loads(meta_path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError):
+        have = None
+    if have != want:
+        log.warning("suite %s: %s is for another suite definition; not used", suite.name, ep_path)
+        return None
+    log.info("suite %s: reading cached episodes from %s", suite.name, ep_path)
+    return load_episodes(ep_path)
+
+
+def _write_cache(folder: Path, want: dict[str, object], episodes: list[Episode]) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    save_episodes(episodes, folder / EPISODES_FILE)
+    (folder / SUITE_FILE).write_text(json.dumps(want, indent=1) + "\n", encoding="utf-8")
+
+
 def suite_episodes(
     suite: Suite, cache_dir: str | Path | None = None, base: SapNavConfig | None = None
 ) -> list[Episode]:
-    """The suite's episodes, read from ``<cache_dir>/episodes.jsonl`` when it was cached there.
+    """The suite's episodes: from ``<cache_dir>``, else the per-user cache, else generated.
 
-    The cache is used only when ``<cache_dir>/suite.json`` names the same suite definition
-    (name, version and every field); otherwise the episodes are generated and the cache written.
-    With ``cache_dir=None`` nothing is cached.
+    ``<cache_dir>/episodes.jsonl`` is used only when ``<cache_dir>/suite.json`` names the same
+    suite definition (name, version and every field). The per-user cache
+    (:func:`user_cache_root`) is used only under the same :func:`suite_cache_key`. Generated
+    episodes are written to both (to ``cache_dir`` only when given); a per-user cache that
+    cannot be written is reported and skipped.
     """
-    if cache_dir is None:
-        return generate_suite_episodes(suite, base)
-    folder = Path(cache_dir)
-    ep_path, meta_path = folder / EPISODES_FILE, folder / SUITE_FILE
     want = suite.model_dump(mode="json")
-    if ep_path.is_file() and meta_path.is_file():
-        try:
-            have = json.loads(meta_path.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError):
-            have = None
-        if have == want:
-            log.info("suite %s: reading cached episodes from %s", suite.name, ep_path)
-            return load_episodes(ep_path)
-        log.warning(
-            "suite %s: %s is for another suite definition; regenerating", suite.name, ep_path
-        )
-    episodes = generate_suite_episodes(suite, base)
-    folder.mkdir(parents=True, exist_ok=True)
-    save_episodes(episodes, ep_path)
-    meta_path.write_text(json.dumps(want, indent=1) + "\n", encoding="utf-8")
-    log.info("suite %s: cached %d episodes to %s", suite.name, len(episodes), ep_path)
+    folder = Path(cache_dir) if cache_dir is not None else None
+    if folder is not None:
+        found = _read_cached(folder, want, suite)
+        if found is not None:
+            return found
+    root = user_cache_root()
+    key = suite_cache_key(suite, base)
+    user = root / "suites" / f"{suite.name}-v{suite.version}-{key}" if root else None
+    episodes = _read_cached(user, {**want, "key": key}, suite) if user is not None else None
+    if episodes is None:
+        episodes = generate_suite_episodes(suite, base)
+        if user is not None:
+            try:
+                _write_cache(user, {**want, "key": key}, episodes)
+                log.info("suite %s: cached %d episodes in %s", suite.name, len(episodes), user)
+            except OSError as exc:
+                log.warning("suite %s: the cache %s cannot be written (%s)", suite.name, user, exc)
+    if folder is not None:
+        _write_cache(folder, want, episodes)
+        log.info("suite %s: cached %d episodes to %s", suite.name, len(episodes), folder)
     return episodes
 
 
