@@ -1,0 +1,3 @@
+camera:
+  width: 320
+  height: 240
