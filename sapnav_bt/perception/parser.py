@@ -44,7 +44,6 @@ from . import lexicon as lx
 log = logging.getLogger(__name__)
 
 
-
 def _import_inflect() -> ModuleType:
     """Import ``inflect`` without typeguard's run-time instrumentation of its engine.
 

@@ -192,13 +192,15 @@ class RobotEnv:
             self._link.subscribe(t.estop, BOOL, self._on_estop)
 
     def _reject(self, topic: str, exc: Exception) -> None:
+        # the log line first, then the count: whoever sees the count (another thread, a test
+        # waiting on it) also finds the line
         n = self.rejected.get(topic, 0) + 1
-        self.rejected[topic] = n
         now = time.monotonic()
         last = self._reject_logged.get(topic)
         if last is None or now - last >= REJECT_LOG_EVERY_S:
             self._reject_logged[topic] = now
             log.warning("rejected a message on %s (%d so far): %s", topic, n, exc)
+        self.rejected[topic] = n
 
     def _guarded(self, topic: str, handle: Callable[[dict[str, Any]], None]) -> Any:
         def callback(msg: dict[str, Any]) -> None:

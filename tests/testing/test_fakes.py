@@ -465,9 +465,13 @@ def test_fake_avv_best_view_is_the_first_highest_score() -> None:
 
 
 def test_fake_avv_mirrors_the_real_avv_evaluate() -> None:
-    """The same observations and answers give the same results from the fake and AVV."""
+    """The same observations and answers give the same results from the fake and AVV (with
+    AVV's projected candidate region off: the fake has no maps to project on)."""
     world = _real_world()
-    real = AVV(CFG, world, 0.88, K.vfov)
+    no_projection = CFG.model_copy(
+        update={"avv": CFG.avv.model_copy(update={"project_missed_candidate": False})}
+    )
+    real = AVV(no_projection, world, 0.88, K.vfov)
     fake = FakeAVV(tau=CFG.avv.tau, visible=False)
     det = box_detection("lamp", (100, 100, 300, 300))
     stored = VerificationView(wall_observation(2.0, step=0), det)
