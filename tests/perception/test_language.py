@@ -456,9 +456,21 @@ def test_goal_dumps_leave_out_empty_new_fields() -> None:
 
 
 # -- the benchmark's instructions parse as before --------------------------------------------
+def _version_1_episode_files(root: Path) -> list[Path]:
+    """Recorded episode files of suite version 1 (the first generator): a run folder's
+    ``suite.json`` says its version; folders without one predate versions."""
+    out = []
+    for path in sorted((root / "results").glob("*/episodes.jsonl")):
+        meta = path.parent / "suite.json"
+        if meta.is_file() and json.loads(meta.read_text(encoding="utf-8")).get("version") != 1:
+            continue
+        out.append(path)
+    return out
+
+
 def _recorded_episodes() -> list[Episode]:
     out: dict[str, Episode] = {}
-    for path in sorted((ROOT / "results").glob("*/episodes.jsonl")):
+    for path in _version_1_episode_files(ROOT):
         for line in path.read_text(encoding="utf-8").splitlines():
             e = Episode.model_validate_json(line)
             out.setdefault(e.instruction, e)
@@ -475,7 +487,8 @@ def _same_for_the_agent(old: Goal, new: Goal) -> None:
 
 
 def test_dev_suite_instructions_parse_exactly_as_before() -> None:
-    """Every recorded dev-suite episode (results/*/episodes.jsonl, record for record)."""
+    """Every recorded episode of suite version 1 (results/*/episodes.jsonl, record for record;
+    version 2's generator writes forms the first parser never read)."""
     legacy = LegacyParser()
     episodes = _recorded_episodes()
     assert len(episodes) >= 150

@@ -276,9 +276,15 @@ def test_old_near_goals_match_what_the_first_generator_matched() -> None:
 
 
 def test_recorded_dev_episodes_still_mean_their_targets() -> None:
-    """Every instance episode of a recorded dev run (written by the first generator) is
-    matched by exactly its stored targets."""
-    files = sorted(Path(__file__).resolve().parents[2].glob("results/dev*/episodes.jsonl"))
+    """Every instance episode of a recorded dev run of suite version 1 (written by the first
+    generator) is matched by exactly its stored targets."""
+    root = Path(__file__).resolve().parents[2]
+    files = [  # runs of suite version 1 (the first generator); suite.json says the version
+        f
+        for f in sorted(root.glob("results/dev*/episodes.jsonl"))
+        if not (f.parent / "suite.json").is_file()
+        or json.loads((f.parent / "suite.json").read_text(encoding="utf-8")).get("version") == 1
+    ]
     if not files:
         pytest.skip("no recorded dev run")
     eps = [e for e in load_episodes(files[-1]) if e.granularity == Granularity.INSTANCE]
